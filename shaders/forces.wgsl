@@ -16,6 +16,9 @@ override DDT: u32 = 0u;
 override DIM3: bool = true;
 // γ when it is a small integer (the pressure is then expanded exactly), 0 for powf.
 override GAMMA_INT: u32 = 7u;
+// mDBC2 walls (SlipMode 2, 3): a boundary neighbour's mass and viscous velocity come from its
+// wall slot (interact::WallPair), written by mdbc2_pass.
+override WALLS: bool = false;
 
 const KERNEL_CUBIC: u32 = 1u;
 const VISC_ARTIFICIAL: u32 = 0u;
@@ -33,6 +36,26 @@ const DDT_MOLTENI_ALL: u32 = 5u;
 @group(0) @binding(5) var<storage, read_write> visc: array<f32>;
 @group(0) @binding(6) var<storage, read_write> grad: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> pairs: array<vec2<u32>>;
+@group(0) @binding(8) var<storage, read> idp: array<u32>;
+// Per boundary id under WALLS: the tangential wall velocity (xyz) and the mass (w).
+@group(0) @binding(12) var<storage, read> wall: array<vec4<f32>>;
+
+// The mass of boundary neighbour j in the pair terms (0 for a dry mDBC2 wall particle).
+fn bound_mass(j: u32) -> f32 {
+    if WALLS {
+        return wall[idp[j]].w;
+    }
+    return P.mass_bound;
+}
+
+// The velocity the viscous terms see of boundary neighbour j (the tangential wall velocity
+// under mDBC2).
+fn bound_visc_vel(j: u32) -> vec3<f32> {
+    if WALLS {
+        return wall[idp[j]].xyz;
+    }
+    return velp[j].xyz;
+}
 
 fn kernel_consts() -> KernelConsts {
     return KernelConsts(P.k_inv_h, P.k_a, P.k_b);
@@ -119,15 +142,22 @@ fn visit_fluid(acc: ptr<function, FluidAcc>, me: Me, j: u32, bound: bool) {
     }
     let fac = kernel_fac(rr2);
     let fr = fac * dr;
-    let mj = select(P.mass_fluid, P.mass_bound, bound);
+    var mj = P.mass_fluid;
+    if bound {
+        mj = bound_mass(j);
+    }
     var tensile = 0.0;
     if KERNEL == KERNEL_CUBIC {
         tensile = cubic_tensile(kernel_w(rr2) * P.inv_wdp, me.press, me.rho, vj.w, pj.w);
     }
     let pc = pressure(mj, me.press, me.rho, vj.w, pj.w, tensile);
-    let dv = me.vel - vj.xyz;
+    var dv = me.vel - vj.xyz;
     let dv_fr = dot(dv, fr);
     (*acc).ar += continuity(mj, dv_fr, me.rho, pj.w);
+    // mDBC2: the viscous terms see the wall's tangential velocity, continuity its motion.
+    if WALLS && bound {
+        dv = me.vel - bound_visc_vel(j);
+    }
     let dv_dr = dot(dv, dr);
     (*acc).visc = max((*acc).visc, visc_dt(dv_dr, rr2, P.eta2));
     let dr_fr = fac * rr2;
@@ -318,7 +348,7 @@ fn gradient_pass(
                 let b = starts[cell_key(vec3<u32>(x, y, r.lo.z))];
                 let e = starts[cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
                 for (var j = b; j < e; j++) {
-                    add_gradient(&acc, q, j, P.mass_bound);
+                    add_gradient(&acc, q, j, bound_mass(j));
                 }
             }
         }
@@ -384,7 +414,6 @@ override SHIFT: u32 = 0u;
 const SHIFT_NOBOUND: u32 = 1u;
 const SHIFT_NOFIXED: u32 = 2u;
 
-@group(0) @binding(8) var<storage, read> idp: array<u32>;
 @group(0) @binding(9) var<storage, read> body_of: array<u32>;
 @group(0) @binding(10) var<storage, read_write> shift: array<vec4<f32>>;
 
@@ -439,7 +468,10 @@ fn shift_pass(
                             continue;
                         }
                         let fr = kernel_fac(rr2) * dr;
-                        let vol = mass / pj.w;
+                        var vol = mass / pj.w;
+                        if g == 0u {
+                            vol = bound_mass(j) / pj.w;
+                        }
                         grad += vol * fr;
                         div -= vol * dot(dr, fr);
                     }
@@ -490,8 +522,14 @@ fn sps_pass(
                             continue;
                         }
                         let fr = kernel_fac(rr2) * dr;
+                        var mj = mass;
+                        var vj = velp[j].xyz;
+                        if g == 0u {
+                            mj = bound_mass(j);
+                            vj = bound_visc_vel(j);
+                        }
                         // sps::add_strain.
-                        let dv = (vi - velp[j].xyz) * (-mass / pj.w);
+                        let dv = (vi - vj) * (-mj / pj.w);
                         s0 += vec3<f32>(dv.x * fr.x, dv.x * fr.y + dv.y * fr.x, dv.x * fr.z + dv.z * fr.x);
                         s1 += vec3<f32>(dv.y * fr.y, dv.y * fr.z + dv.z * fr.y, dv.z * fr.z);
                     }

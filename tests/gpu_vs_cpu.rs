@@ -2,7 +2,8 @@
 //! 3D tanks, one rolling tank, one driven by accinputs), 100 steps each, over the scheme
 //! variants: both kernels, both viscosities, every density diffusion, both integrators, moving
 //! boundaries, imposed accelerations, particle shifting (each mode), the SPS turbulence term,
-//! mDBC (2D in a rolling tank, 3D with the corrector, both integrators).
+//! mDBC (2D in a rolling tank, 3D with the corrector, both integrators), mDBC2 (no-slip in the
+//! rolling tank, free-slip in 3D with δ-SPH and shifting).
 //!
 //! Tolerances: 1e-4·dp in position and 1e-5·ρ0 in density after 100 steps, and 1e-3 relative in
 //! Δt. The GPU computes in f32, the CPU in f64: one f32 rounding of a position relative to the
@@ -258,9 +259,15 @@ fn run_pair_with(
     Some(excluded)
 }
 
-/// mDBC on the tank of [`tank_xml`] with the geometric normals: from each wall particle to the
-/// nearest point of the fluid region (the inner walls moved dp/2 into the wall), zero beyond 2h.
-fn tank_mdbc(three_d: bool, dp: f64, corrector: bool) -> impl Fn(&mut Scheme, &ParticleState) {
+/// mDBC with slip mode `slip` on the tank of [`tank_xml`] with the geometric normals: from each
+/// wall particle to the nearest point of the fluid region (the inner walls moved dp/2 into the
+/// wall), zero beyond 2h.
+fn tank_mdbc(
+    three_d: bool,
+    dp: f64,
+    corrector: bool,
+    slip: SlipMode,
+) -> impl Fn(&mut Scheme, &ParticleState) {
     move |scheme: &mut Scheme, state: &ParticleState| {
         let (w, d) = (0.4, 0.12);
         let half = 0.5 * dp;
@@ -278,7 +285,7 @@ fn tank_mdbc(three_d: bool, dp: f64, corrector: bool) -> impl Fn(&mut Scheme, &P
                 normals[state.idp[i] as usize] = n;
             }
         }
-        scheme.mdbc = Some(Mdbc::from_normals(&normals, corrector, SlipMode::Vel0));
+        scheme.mdbc = Some(Mdbc::from_normals(&normals, corrector, slip));
     }
 }
 
@@ -494,7 +501,7 @@ fn gpu_matches_cpu_2d_mdbc_molteni_in_a_rolling_tank() {
         motion,
         "",
         &keep,
-        &tank_mdbc(false, dp, false),
+        &tank_mdbc(false, dp, false, SlipMode::Vel0),
     );
 }
 
@@ -517,7 +524,7 @@ fn gpu_matches_cpu_3d_mdbc_cubic_verlet_with_the_corrector() {
         "",
         "",
         &keep,
-        &tank_mdbc(true, dp, true),
+        &tank_mdbc(true, dp, true, SlipMode::Vel0),
     );
 }
 
@@ -539,7 +546,68 @@ fn gpu_matches_cpu_3d_mdbc_symplectic_with_the_corrector() {
         "",
         "",
         &keep,
-        &tank_mdbc(true, dp, true),
+        &tank_mdbc(true, dp, true, SlipMode::Vel0),
+    );
+}
+
+#[test]
+fn gpu_matches_cpu_2d_mdbc2_no_slip_in_a_rolling_tank() {
+    // mDBC2: the walls' wall slots (mass, tangential velocity) as the fluid and SPS passes see
+    // them, and the pressure cloning with the tank's motion acceleration; the tank's upper
+    // walls are dry (switched off).
+    let params = p(&[
+        ("StepAlgorithm", "2"),
+        ("Kernel", "2"),
+        ("ViscoTreatment", "2"),
+        ("Visco", "1e-6"),
+        ("DensityDT", "3"),
+    ]);
+    let motion = r#"<motion>
+      <objreal ref="0">
+        <begin mov="1" start="0" />
+        <mvrotsinu id="1" duration="10" anglesunits="degrees">
+          <freq v="4" /><ampl v="6" /><phase v="0" />
+          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
+        </mvrotsinu>
+      </objreal>
+    </motion>"#;
+    let dp = 0.01;
+    run_pair_with(
+        "gpu2d-mdbc2-roll",
+        false,
+        dp,
+        &params,
+        motion,
+        "",
+        &keep,
+        &tank_mdbc(false, dp, false, SlipMode::NoSlip),
+    );
+}
+
+#[test]
+fn gpu_matches_cpu_3d_mdbc2_free_slip_with_delta_sph_and_shifting() {
+    // mDBC2 free-slip walls as the renormalised density gradient and the shifting sums see
+    // them, Verlet with the corrector flag (unused by Verlet).
+    let params = p(&[
+        ("StepAlgorithm", "1"),
+        ("VerletSteps", "10"),
+        ("Kernel", "2"),
+        ("ViscoTreatment", "3"),
+        ("Visco", "1e-6"),
+        ("DensityDTRenormalised", "1"),
+        ("DensityDTvalue", "0.1"),
+        ("Shifting", "3"),
+    ]);
+    let dp = 0.02;
+    run_pair_with(
+        "gpu3d-mdbc2-free",
+        true,
+        dp,
+        &params,
+        "",
+        "",
+        &keep,
+        &tank_mdbc(true, dp, true, SlipMode::FreeSlip),
     );
 }
 

@@ -1,4 +1,4 @@
-//! mDBC2 walls (`Boundary=2`, `SlipMode` 2 and 3) on the CPU backend, in the periodic plane
+//! mDBC2 walls (`Boundary=2`, `SlipMode` 2 and 3) on both backends, in the periodic plane
 //! channel of `tests/common/channel.rs` (body force g_x, laminar ν), normals from each wall
 //! particle to the fluid–wall interface dp/2 beyond the first wall layer.
 //!
@@ -10,7 +10,7 @@
 mod common;
 
 use common::channel::{channel_xml, fit_parabola, row_means, DP, GX, NU, Z0, Z1};
-use common::normals::{gencase_with_box_normals, run_processed, with_mdbc};
+use common::normals::{gencase_with_box_normals, run_processed_with, with_mdbc};
 use common::run::{parts, temp_dir};
 
 /// Generates the mDBC channel with `extra` parameters in `dir`, with the normals of its plates;
@@ -28,16 +28,18 @@ fn channel_case(dir: &std::path::Path, tmax: f64, extra: &[(&str, String)]) -> s
     )
 }
 
-/// Runs the channel with mDBC `slip` to `tmax`; returns the PARTs and the boundary count.
+/// Runs the channel with mDBC `slip` to `tmax` (with the command-line `flags`); returns the
+/// PARTs and the boundary count.
 fn run_channel(
     tag: &str,
     slip: u8,
     tmax: f64,
+    flags: &[&str],
 ) -> (Vec<deltasph::io::partfiles::SolverPart>, usize) {
     let dir = temp_dir(tag);
     let base = channel_case(&dir, tmax, &[("SlipMode", slip.to_string())]);
     let out = dir.join("out");
-    run_processed(&base, &out);
+    run_processed_with(&base, &out, flags);
     let parts = parts(&out);
     let first = &parts[0].data;
     let nb = (first.nfixed + first.nmoving) as usize;
@@ -54,7 +56,7 @@ fn run_channel(
 
 #[test]
 fn no_slip_walls_bring_the_poiseuille_profile_to_zero_at_the_wall() {
-    let (parts, nb) = run_channel("mdbc2-noslip", 2, 3.5);
+    let (parts, nb) = run_channel("mdbc2-noslip", 2, 3.5, &[]);
     let late = &parts[parts.len() - 2..];
     let pts = row_means(&late.iter().map(|p| &p.data).collect::<Vec<_>>(), nb);
     let umax = common::channel::umax();
@@ -94,8 +96,22 @@ fn no_slip_walls_bring_the_poiseuille_profile_to_zero_at_the_wall() {
 
 #[test]
 fn free_slip_walls_let_the_channel_accelerate_as_one_block() {
+    free_slip_block("mdbc2-freeslip", &[]);
+}
+
+#[test]
+fn free_slip_walls_let_the_channel_accelerate_as_one_block_on_the_gpu() {
+    // The adapter policy of the GPU tests (fail under CI without one, skip only when allowed).
+    if common::gpu::gpu_context().is_none() {
+        return;
+    }
+    free_slip_block("mdbc2-freeslip-gpu", &["-gpu"]);
+}
+
+/// The free-slip channel run to 0.5 s with `flags`, checked against u = g_x·t.
+fn free_slip_block(tag: &str, flags: &[&str]) {
     let tmax = 0.5;
-    let (parts, nb) = run_channel("mdbc2-freeslip", 3, tmax);
+    let (parts, nb) = run_channel(tag, 3, tmax, flags);
     let last = parts.last().expect("PARTs");
     let pts = row_means(&[&last.data], nb);
     let expected = GX * last.stats.timestep;
@@ -104,7 +120,7 @@ fn free_slip_walls_let_the_channel_accelerate_as_one_block() {
         .map(|&(_, u)| (u / expected - 1.0).abs())
         .fold(0.0, f64::max);
     eprintln!(
-        "free-slip at t = {}: g·t = {expected:.5} m/s, rows {:.5} … {:.5} m/s, worst {:.2}%",
+        "{tag}: free-slip at t = {}: g·t = {expected:.5} m/s, rows {:.5} … {:.5} m/s, worst {:.2}%",
         last.stats.timestep,
         pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
         pts.iter().map(|p| p.1).fold(0.0, f64::max),
@@ -145,23 +161,5 @@ fn no_penetration_is_refused_by_name() {
     assert!(
         err.contains("NoPenetration") && err.contains("not implemented"),
         "the message names the parameter: {err}"
-    );
-}
-
-#[test]
-fn the_gpu_backend_refuses_mdbc2_by_name() {
-    let Some(ctx) = common::gpu::gpu_context() else {
-        return;
-    };
-    let s = setup_channel("mdbc2-gpu", &[("SlipMode", "3".into())]).expect("the case sets up");
-    let err = deltasph::backend::gpu::GpuBackend::with_context(
-        ctx, s.scheme, s.state, s.bodies, s.domain,
-    )
-    .err()
-    .expect("SlipMode 3 is refused on the GPU")
-    .to_string();
-    assert!(
-        err.contains("SlipMode 2, 3") && err.contains("CPU backend"),
-        "the message names the slip mode and the way out: {err}"
     );
 }

@@ -69,11 +69,18 @@ pub fn with_mdbc(xml: &str) -> String {
 
 /// Runs `deltasph run` on the processed case `base` into `out`.
 pub fn run_processed(base: &Path, out: &Path) {
-    let code = deltasph::cli::main(vec![
+    run_processed_with(base, out, &[]);
+}
+
+/// [`run_processed`] with extra command-line flags (e.g. `-gpu`).
+pub fn run_processed_with(base: &Path, out: &Path, flags: &[&str]) {
+    let mut args = vec![
         "deltasph".into(),
         "run".into(),
         base.as_os_str().to_owned(),
         out.as_os_str().to_owned(),
-    ]);
-    assert_eq!(code, 0, "deltasph run {} failed", base.display());
+    ];
+    args.extend(flags.iter().map(|f| f.into()));
+    let code = deltasph::cli::main(args);
+    assert_eq!(code, 0, "deltasph run {} {flags:?} failed", base.display());
 }

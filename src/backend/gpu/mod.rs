@@ -123,6 +123,11 @@ struct Particles {
     ghost: wgpu::Buffer,
     /// mDBC: the ghost offsets at t = 0.
     ghost0: wgpu::Buffer,
+    /// mDBC2: per boundary id, the tangential wall velocity and the pair mass (one element
+    /// otherwise).
+    wall: wgpu::Buffer,
+    /// mDBC2: per boundary id, the motion acceleration (one element otherwise).
+    mace: wgpu::Buffer,
     params: wgpu::Buffer,
     step: wgpu::Buffer,
     staging: wgpu::Buffer,
@@ -153,6 +158,9 @@ pub struct GpuBackend {
     n: u32,
     nb: u32,
     nbodies: usize,
+    /// The pose last applied to each body (rows of x = R·x0 + t relative to the origin, in f64),
+    /// from which the velocity pose of the next step is differenced.
+    applied: Vec<[[f64; 4]; 3]>,
     buf: Particles,
     sort: GpuSort,
     k: Kernels,
@@ -187,10 +195,10 @@ pub fn estimate_bytes(
         + if renorm { 16 } else { 0 }
         + if scheme.shifting.is_some() { 16 } else { 0 }
         + if scheme.sps.is_some() { 32 } else { 0 };
-    let walls = scheme
-        .mdbc
-        .as_ref()
-        .map_or(0, |m| 32 * m.ghost0.len() as u64);
+    let walls = scheme.mdbc.as_ref().map_or(0, |m| {
+        let slots = if m.is_mdbc2() { 64 } else { 32 };
+        slots * m.ghost0.len() as u64
+    });
     particles * per
         + walls
         + grid::sort_bytes(particles, ncells, symplectic)
@@ -261,6 +269,14 @@ fn scheme_constants(s: &Scheme) -> (Vec<(&'static str, f64)>, [String; 4]) {
             ("DIM3", dim3),
             ("GAMMA_INT", gamma_int),
             ("PERI", s.periodic.axes.len() as f64),
+            (
+                "WALLS",
+                if s.mdbc.as_ref().is_some_and(|m| m.is_mdbc2()) {
+                    1.0
+                } else {
+                    0.0
+                },
+            ),
             (
                 "SHIFT",
                 match s.shifting.map(|x| x.mode) {
@@ -344,10 +360,6 @@ impl GpuBackend {
             state.vel.len(),
             state.rho.len(),
             state.nb
-        );
-        anyhow::ensure!(
-            !scheme.mdbc.as_ref().is_some_and(|m| m.is_mdbc2()),
-            "mDBC with no-slip or free-slip walls (SlipMode 2, 3) runs on the CPU backend only; run without -gpu, or use SlipMode=1 on the GPU"
         );
         let dims = grid_dims(domain, 2.0 * scheme.h, scheme.dim);
         let ncells = dims
@@ -471,6 +483,8 @@ impl GpuBackend {
         }
         let ghost_host = mdbc::initial_ghosts(&scheme, state.nb);
         let ghost_bytes = 16 * ghost_host.len() as u64;
+        let wall_host = mdbc::initial_walls(&scheme, state.nb, c.mass_bound);
+        let wall_bytes = 16 * wall_host.len() as u64;
         let buf = Particles {
             posr: storage(&ctx, "posr", 16 * cap),
             velp: storage(&ctx, "velp", 16 * cap),
@@ -498,9 +512,11 @@ impl GpuBackend {
             red: storage(&ctx, "reductions", RED_BYTES),
             body_of: storage(&ctx, "body of id", 4 * nmax as u64),
             pos0: storage(&ctx, "body initial positions", 16 * nmax as u64),
-            poses: storage(&ctx, "body poses", 64 * bodies.len() as u64),
+            poses: storage(&ctx, "body poses", 2 * 64 * bodies.len() as u64),
             ghost: storage(&ctx, "mDBC ghost offsets", ghost_bytes),
             ghost0: storage(&ctx, "mDBC initial ghost offsets", ghost_bytes),
+            wall: storage(&ctx, "mDBC2 walls", wall_bytes),
+            mace: storage(&ctx, "mDBC2 motion accelerations", wall_bytes),
             params: uniform(&ctx, "params", bytemuck::bytes_of(&params)),
             step: uniform(&ctx, "step", bytemuck::bytes_of(&GpuStep::zeroed())),
             staging: ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -530,6 +546,7 @@ impl GpuBackend {
         }
         q.write_buffer(&buf.ghost, 0, bytemuck::cast_slice(&ghost_host));
         q.write_buffer(&buf.ghost0, 0, bytemuck::cast_slice(&ghost_host));
+        q.write_buffer(&buf.wall, 0, bytemuck::cast_slice(&wall_host));
         if nmax > 0 {
             q.write_buffer(&buf.body_of, 0, bytemuck::cast_slice(&body_of));
             q.write_buffer(&buf.pos0, 0, bytemuck::cast_slice(&pos0));
@@ -581,6 +598,8 @@ impl GpuBackend {
             &buf.poses,
             &buf.ghost,
             &buf.ghost0,
+            &buf.wall,
+            &buf.mace,
         ]
         .iter()
         .map(|b| b.size())
@@ -597,6 +616,14 @@ impl GpuBackend {
             n,
             nb: state.nb as u32,
             nbodies: bodies.len(),
+            applied: vec![
+                [
+                    [1.0, 0.0, 0.0, 0.0],
+                    [0.0, 1.0, 0.0, 0.0],
+                    [0.0, 0.0, 1.0, 0.0]
+                ];
+                bodies.len()
+            ],
             buf,
             sort,
             k,
@@ -741,29 +768,41 @@ impl GpuBackend {
         )
     }
 
-    /// Writes the step uniform and the body poses at `t` (relative to the origin).
-    fn write_step(&self, step: GpuStep, t: f64, motion: &mut dyn PoseSource) {
+    /// Writes the step uniform and the body poses at `t` = the step's end (relative to the
+    /// origin), each followed by its velocity pose: the change of the pose over the step's `dt`,
+    /// differenced in f64 so that a wall's velocity (and mDBC2's motion acceleration from it)
+    /// carries no f32 cancellation of two nearby positions.
+    fn write_step(&mut self, step: GpuStep, t: f64, dt: f64, motion: &mut dyn PoseSource) {
         self.ctx
             .queue
             .write_buffer(&self.buf.step, 0, bytemuck::bytes_of(&step));
         if self.nbodies == 0 {
             return;
         }
-        let mut poses = vec![GpuPose::zeroed(); self.nbodies];
+        let mut poses = vec![GpuPose::zeroed(); 2 * self.nbodies];
+        let f32_rows = |r: [[f64; 4]; 3]| r.map(|row| row.map(|v| v as f32));
         for p in motion.poses(t) {
             if p.body >= self.nbodies {
                 continue;
             }
             // x = R(x0 + O) + T − O = R·x0 + (R·O + T − O).
             let o = self.origin;
-            let mut rows = [[0f32; 4]; 3];
+            let mut rows = [[0f64; 4]; 3];
             for (k, row) in rows.iter_mut().enumerate() {
                 let r = p.rotation[k];
                 let tk = r[0] * o[0] + r[1] * o[1] + r[2] * o[2] + p.translation[k] - o[k];
-                *row = [r[0] as f32, r[1] as f32, r[2] as f32, tk as f32];
+                *row = [r[0], r[1], r[2], tk];
             }
+            let old = self.applied[p.body];
+            let vrows = [0, 1, 2].map(|k| [0, 1, 2, 3].map(|c| (rows[k][c] - old[k][c]) / dt));
+            self.applied[p.body] = rows;
             poses[p.body] = GpuPose {
-                rows,
+                rows: f32_rows(rows),
+                moving: 1,
+                pad: [0; 3],
+            };
+            poses[self.nbodies + p.body] = GpuPose {
+                rows: f32_rows(vrows),
                 moving: 1,
                 pad: [0; 3],
             };
@@ -815,6 +854,7 @@ impl GpuBackend {
                 pad: 0,
             },
             time + dt,
+            dt,
             motion,
         );
         let mut enc = self.encoder();
@@ -846,6 +886,7 @@ impl GpuBackend {
                 pad: 0,
             },
             time + dt,
+            dt,
             motion,
         );
         self.write_accinputs(time);
@@ -1075,8 +1116,21 @@ fn build_kernels(
     } else {
         format!("γ={} pow", scheme.gamma)
     };
+    // Every neighbour pass reads a boundary neighbour's mass through its id (the mDBC2 wall
+    // slot; unused, and folded away, without mDBC2).
+    let walls = if mdbc::has_walls(scheme) {
+        ",mDBC2 walls"
+    } else {
+        ""
+    };
     let fk = |entry: &str, name: String, bind: &[(u32, Access, &wgpu::Buffer)]| {
-        kernels::kernel(ctx, forces, entry, name, WG, constants, bind)
+        let mut bind = bind.to_vec();
+        for extra in [(8, Read, &b.idp), (12, Read, &b.wall)] {
+            if !bind.iter().any(|x| x.0 == extra.0) {
+                bind.push(extra);
+            }
+        }
+        kernels::kernel(ctx, forces, entry, name, WG, constants, &bind)
     };
     let pressure = fk(
         "pressure_pass",
@@ -1090,7 +1144,7 @@ fn build_kernels(
     let gradient = if scheme.diffusion == Diffusion::Renormalised {
         Some(fk(
             "gradient_pass",
-            format!("gradient[{kernel},{dim}]"),
+            format!("gradient[{kernel},{dim}{walls}]"),
             &[
                 (0, Uniform, &b.params),
                 (1, Read, &b.posr),
@@ -1103,7 +1157,7 @@ fn build_kernels(
     };
     let fluid = fk(
         "fluid_pass",
-        format!("fluid[{kernel},{visc},{ddt},{dim}]"),
+        format!("fluid[{kernel},{visc},{ddt},{dim}{walls}]"),
         &[
             (0, Uniform, &b.params),
             (1, Read, &b.posr),
@@ -1118,7 +1172,7 @@ fn build_kernels(
     let sps = if scheme.sps.is_some() {
         Some(fk(
             "sps_pass",
-            format!("sps[{kernel},{dim}]"),
+            format!("sps[{kernel},{dim}{walls}]"),
             &[
                 (0, Uniform, &b.params),
                 (1, Read, &b.posr),
@@ -1133,7 +1187,7 @@ fn build_kernels(
     let shift = match scheme.shifting {
         Some(s) => Some(fk(
             "shift_pass",
-            format!("shifting[{:?},{kernel},{dim}]", s.mode),
+            format!("shifting[{:?},{kernel},{dim}{walls}]", s.mode),
             &[
                 (0, Uniform, &b.params),
                 (1, Read, &b.posr),
@@ -1224,13 +1278,16 @@ fn build_kernels(
             ctx,
             &m,
             "move_bodies",
-            if scheme.mdbc.is_some() {
-                "move_bodies[mDBC normals]".into()
-            } else {
-                "move_bodies".into()
+            match &scheme.mdbc {
+                Some(m) if m.is_mdbc2() => "move_bodies[mDBC normals,motion accelerations]".into(),
+                Some(_) => "move_bodies[mDBC normals]".into(),
+                None => "move_bodies".into(),
             },
             WG,
-            &[("MDBC", if scheme.mdbc.is_some() { 1.0 } else { 0.0 })],
+            &[
+                ("MDBC", if scheme.mdbc.is_some() { 1.0 } else { 0.0 }),
+                ("MDBC2", if mdbc::has_walls(scheme) { 1.0 } else { 0.0 }),
+            ],
             &[
                 (0, Uniform, &b.params),
                 (1, Write, &b.posr),
@@ -1242,6 +1299,7 @@ fn build_kernels(
                 (7, Write, &b.ghost),
                 (8, Uniform, &b.step),
                 (9, Read, &b.ghost0),
+                (10, Write, &b.mace),
             ],
         )?)
     } else {
