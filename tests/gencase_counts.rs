@@ -39,6 +39,9 @@ const MUST_MATCH: &[&str] = &[
     "CaseFloatingWavesVal2",
     "CaseFlowCylinder_Re020",
     "CaseFlowCylinder_Re200",
+    // Free drawing of a 2D full-mode cylinder (a disc of rings); its fluid count checks the
+    // clearance of the lattice around the free particles.
+    "CaseFlowFrCylinder_Re200",
     "CaseFocusedWaves",
     "CaseForces",
     "CaseHauling",
@@ -129,10 +132,9 @@ const KNOWN_MISMATCH: &[&str] = &[
 ];
 
 /// Cases stopped by a free-drawn primitive that is not implemented, with the command the error
-/// must name: GenCase's rules for free cylinders and 3D extrusions are not derived yet (no
-/// reference `.bi4` holds their positions).
+/// must name: GenCase's rules for 3D free cylinders (face mode with layers) and 3D extrusions
+/// are not derived yet (no reference `.bi4` holds their positions).
 const FREE_UNIMPLEMENTED: &[(&str, &str)] = &[
-    ("CaseFlowFrCylinder_Re200", "drawcylinder"),
     ("CaseImpellersNN", "drawcylinder"),
     ("CaseWavesFrCylinder", "drawextrude"),
 ];

@@ -18,11 +18,15 @@
 //!   the command's type and mk, so a later fill is stopped by the free geometry (GenCase's fill
 //!   of CaseWaveTank does not leak under the tank).
 //!
+//! A 2D full-mode `drawcylinder` (a disc) is drawn as rings ([`disc`]; CaseFlowFrCylinder_Re200's
+//! counts, fluid included, match exactly).
+//!
 //! Free particles outside the lattice's cells (farther than dp/2 beyond its outer nodes) are
-//! dropped; no 2D reference case has any. Other primitives, closed extrusions and 3D extrusions
-//! are refused by [`points`] with the reason (the caller reports it as not implemented).
+//! dropped; no 2D reference case has any. Other primitives, 3D cylinders, closed extrusions and
+//! 3D extrusions are refused by [`points`] with the reason (the caller reports it as not
+//! implemented).
 
-use crate::case::commands::{Command, NodeType, Xyz};
+use crate::case::commands::{Command, DrawMode, NodeType, Xyz};
 
 use super::matrix::Affine;
 use super::shapes::open_offsets;
@@ -50,7 +54,24 @@ pub(super) fn points(
     m: &Affine,
     c: &Command,
     vdps: &[f64],
+    mode: DrawMode,
 ) -> Result<Vec<Xyz>, String> {
+    if let Command::DrawCylinder {
+        radius,
+        axis,
+        layers,
+        ..
+    } = c
+    {
+        if !layers.is_empty() || !lat.data2d || mode != DrawMode::Full {
+            return Err(
+                "free drawing of a drawcylinder is implemented for a 2D full-mode disc without \
+                 <layers> only"
+                    .into(),
+            );
+        }
+        return disc(lat, m, *radius, axis);
+    }
     let Command::DrawExtrude {
         closed: false,
         points,
@@ -90,6 +111,38 @@ pub(super) fn points(
             .map(|(x, s)| [x[0] + s[0], lat.origin[1], x[2] + s[2]])
             .collect();
         polyline(&profile, lat.dp, &mut out);
+    }
+    out.retain(|x| inside_cells(lat, *x));
+    Ok(out)
+}
+
+/// The free particles of a 2D full-mode cylinder (a disc in the x–z plane): K = ⌈R/dp⌉ rings of
+/// radii R·(1 − k/K), k = 0 … K − 1, ring k with ⌈2π r_k/dp⌉ evenly spaced points from the +x
+/// direction, no centre point. From GenCase v5.0's CaseFlowFrCylinder_Re200 (R = 19.5 dp:
+/// 1298 particles, the only combination of ring count and rounding within ±2 rings that gives
+/// it; no reference `.bi4` holds the positions, so the angular start is an assumption).
+fn disc(lat: &Lattice, m: &Affine, radius: f64, axis: &[Xyz; 2]) -> Result<Vec<Xyz>, String> {
+    let a = m.apply(axis[0]);
+    let b = m.apply(axis[1]);
+    let along = sub(b, a);
+    let len = along.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if len == 0.0 || along[0].abs() > 1e-9 * len || along[2].abs() > 1e-9 * len {
+        return Err(
+            "free drawing of a drawcylinder whose axis is not along y in a 2D case is not \
+             implemented"
+                .into(),
+        );
+    }
+    let dp = lat.dp;
+    let rings = (radius / dp - 1e-9).ceil().max(1.0) as usize;
+    let mut out = Vec::new();
+    for k in 0..rings {
+        let r = radius * (1.0 - k as f64 / rings as f64);
+        let n = ((std::f64::consts::TAU * r / dp - 1e-9).ceil() as usize).max(1);
+        for i in 0..n {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            out.push([a[0] + r * t.cos(), lat.origin[1], a[2] + r * t.sin()]);
+        }
     }
     out.retain(|x| inside_cells(lat, *x));
     Ok(out)

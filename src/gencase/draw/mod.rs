@@ -527,6 +527,7 @@ fn free_draw(
             layers,
             extrude_surfaces(st, lat.dp, points, *extrude, layers),
         ),
+        C::DrawCylinder { layers, .. } => (layers, Err("its shape is not implemented".to_string())),
         _ => return Err(unimpl("not implemented for this command")),
     };
     let vdps = layer_offsets(layers).map_err(|w| unimpl(&w))?;
@@ -539,7 +540,7 @@ fn free_draw(
     if st.mk.current == NodeType::Void {
         return Err(unimpl("drawing void (setmkvoid) is not implemented"));
     }
-    let pts = free::points(lat, &st.matrix, &at.command, &vdps).map_err(|w| unimpl(&w))?;
+    let pts = free::points(lat, &st.matrix, &at.command, &vdps, st.mode).map_err(|w| unimpl(&w))?;
     let mut p = painter(lat, st.mk.current, &st.mk, at)?;
     free::paint_near(&mut p, &pts);
     let (kind, mk) = p.paint;
