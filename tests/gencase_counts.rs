@@ -132,12 +132,9 @@ const KNOWN_MISMATCH: &[&str] = &[
 ];
 
 /// Cases stopped by a free-drawn primitive that is not implemented, with the command the error
-/// must name: GenCase's rules for 3D free cylinders (face mode with layers) and 3D extrusions
-/// are not derived yet (no reference `.bi4` holds their positions).
-const FREE_UNIMPLEMENTED: &[(&str, &str)] = &[
-    ("CaseImpellersNN", "drawcylinder"),
-    ("CaseWavesFrCylinder", "drawextrude"),
-];
+/// must name: GenCase's rules for 3D free extrusions are not derived yet (no reference `.bi4`
+/// holds their positions).
+const FREE_UNIMPLEMENTED: &[(&str, &str)] = &[("CaseWavesFrCylinder", "drawextrude")];
 
 #[test]
 fn reference_case_counts() {
@@ -217,4 +214,31 @@ fn short(e: &GenError) -> String {
         } => format!("{command} (line {}): {why}", pos.line),
         other => other.to_string(),
     }
+}
+
+/// CaseImpellersNN: a free face-mode 3D cylinder with three layers (the tank), then a mesh (the
+/// impellers, whose STL sits beside the corpus `_Def.xml`, not in the reference folder), then
+/// three fills. Every block must match GenCase's: the free cylinder's count checks the ring and
+/// cap rules, the fluid counts the clearance around its particles and the walls they make for
+/// the fills.
+#[test]
+fn free_cylinder_tank_matches_every_block() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let corpus = shared.join("compat-corpus");
+    let name = "CaseImpellersNN";
+    let def = corpus.join(format!("dualsphysics/{name}/{name}_Def.xml"));
+    let reference = corpus.join(format!("reference-gencase-v5.0/{name}/{name}.xml"));
+    let c = case::load(&def, &LoadOptions::default()).case.unwrap();
+    let want = case::load(&reference, &LoadOptions::default())
+        .case
+        .unwrap()
+        .processed
+        .unwrap()
+        .blocks;
+    let g = gencase::generate(&c, &GenOptions::default()).expect("the case generates");
+    let got: Vec<_> = g.blocks.iter().map(|b| (b.kind, b.mk, b.count)).collect();
+    let exp: Vec<_> = want.iter().map(|b| (b.kind, b.mk, b.count)).collect();
+    assert_eq!(got, exp, "{name}: per-mk counts against GenCase");
 }

@@ -19,7 +19,8 @@
 //!   of CaseWaveTank does not leak under the tank).
 //!
 //! A 2D full-mode `drawcylinder` (a disc) is drawn as rings ([`disc`]; CaseFlowFrCylinder_Re200's
-//! counts, fluid included, match exactly).
+//! counts, fluid included, match exactly), a 3D face-mode one as rings along its axis and capped
+//! ends, one surface per layer ([`cylinder_faces`]; CaseImpellersNN's counts match exactly).
 //!
 //! Free particles outside the lattice's cells (farther than dp/2 beyond its outer nodes) are
 //! dropped; no 2D reference case has any. Other primitives, 3D cylinders, closed extrusions and
@@ -63,14 +64,15 @@ pub(super) fn points(
         ..
     } = c
     {
-        if !layers.is_empty() || !lat.data2d || mode != DrawMode::Full {
-            return Err(
+        return match (lat.data2d, mode) {
+            (true, DrawMode::Full) if layers.is_empty() => disc(lat, m, *radius, axis),
+            (false, DrawMode::Face) => Ok(cylinder_faces(lat, m, *radius, axis, vdps)),
+            _ => Err(
                 "free drawing of a drawcylinder is implemented for a 2D full-mode disc without \
-                 <layers> only"
+                 <layers> and a 3D face-mode cylinder only"
                     .into(),
-            );
-        }
-        return disc(lat, m, *radius, axis);
+            ),
+        };
     }
     let Command::DrawExtrude {
         closed: false,
@@ -134,10 +136,8 @@ fn disc(lat: &Lattice, m: &Affine, radius: f64, axis: &[Xyz; 2]) -> Result<Vec<X
         );
     }
     let dp = lat.dp;
-    let rings = (radius / dp - 1e-9).ceil().max(1.0) as usize;
     let mut out = Vec::new();
-    for k in 0..rings {
-        let r = radius * (1.0 - k as f64 / rings as f64);
+    for r in disc_rings(radius, dp) {
         let n = ((std::f64::consts::TAU * r / dp - 1e-9).ceil() as usize).max(1);
         for i in 0..n {
             let t = std::f64::consts::TAU * i as f64 / n as f64;
@@ -146,6 +146,93 @@ fn disc(lat: &Lattice, m: &Affine, radius: f64, axis: &[Xyz; 2]) -> Result<Vec<X
     }
     out.retain(|x| inside_cells(lat, *x));
     Ok(out)
+}
+
+/// The free particles of a 3D face-mode cylinder of radius R over the axis a → b (length H),
+/// one surface per layer offset v (in dp, along the outward normal): the lateral surface of
+/// radius R + v·dp between the end planes moved by v·dp outward (so a negative layer is inside
+/// and shorter), as ⌊H_v/dp + ½⌋ even intervals of rows (both ends included), each row a ring
+/// of ⌈2π r/dp⌉ points; and both end caps as the rings of [`disc_rings`] inside that rim. From
+/// GenCase v5.0's CaseImpellersNN (R = 25 dp, H = 75 dp, layers 0, −1, −2: 44104 particles,
+/// and its three fluid blocks match); the angular start (from the axis' first perpendicular,
+/// see [`perpendiculars`]) is an assumption.
+fn cylinder_faces(
+    lat: &Lattice,
+    m: &Affine,
+    radius: f64,
+    axis: &[Xyz; 2],
+    vdps: &[f64],
+) -> Vec<Xyz> {
+    let a = m.apply(axis[0]);
+    let b = m.apply(axis[1]);
+    let along = sub(b, a);
+    let h = along.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let dp = lat.dp;
+    let mut out = Vec::new();
+    if h == 0.0 {
+        return out;
+    }
+    let u = along.map(|v| v / h);
+    let (e1, e2) = perpendiculars(u);
+    let at = |c: Xyz, r: f64, t: f64| -> Xyz {
+        std::array::from_fn(|k| c[k] + r * (t.cos() * e1[k] + t.sin() * e2[k]))
+    };
+    let ring = |out: &mut Vec<Xyz>, c: Xyz, r: f64| {
+        let n = ((std::f64::consts::TAU * r / dp - 1e-9).ceil() as usize).max(1);
+        for i in 0..n {
+            out.push(at(c, r, std::f64::consts::TAU * i as f64 / n as f64));
+        }
+    };
+    for &v in vdps {
+        let r = radius + v * dp;
+        let len = h + 2.0 * v * dp;
+        if r <= 0.0 || len <= 0.0 {
+            continue;
+        }
+        let start: Xyz = std::array::from_fn(|k| a[k] - v * dp * u[k]);
+        let rows = ((len / dp + 0.5).floor() as usize).max(1);
+        for i in 0..=rows {
+            let s = len * i as f64 / rows as f64;
+            ring(&mut out, std::array::from_fn(|k| start[k] + s * u[k]), r);
+        }
+        for s in [0.0, len] {
+            let c: Xyz = std::array::from_fn(|k| start[k] + s * u[k]);
+            for rk in disc_rings(r, dp).into_iter().skip(1) {
+                ring(&mut out, c, rk);
+            }
+        }
+    }
+    out.retain(|x| inside_cells(lat, *x));
+    out
+}
+
+/// The ring radii of a free disc of radius R: K = ⌈R/dp⌉ rings R·(1 − k/K), k = 0 … K − 1
+/// (the rim first, no centre point).
+fn disc_rings(radius: f64, dp: f64) -> Vec<f64> {
+    let rings = (radius / dp - 1e-9).ceil().max(1.0) as usize;
+    (0..rings)
+        .map(|k| radius * (1.0 - k as f64 / rings as f64))
+        .collect()
+}
+
+/// Two unit vectors perpendicular to the unit vector `u` and to each other: the first is the
+/// world axis least aligned with `u`, made perpendicular to it (x for an axis along z).
+fn perpendiculars(u: Xyz) -> (Xyz, Xyz) {
+    let k = (0..3)
+        .min_by(|&i, &j| u[i].abs().total_cmp(&u[j].abs()))
+        .unwrap_or(0);
+    let mut e: Xyz = [0.0; 3];
+    e[k] = 1.0;
+    let d = e[0] * u[0] + e[1] * u[1] + e[2] * u[2];
+    let e1: Xyz = std::array::from_fn(|i| e[i] - d * u[i]);
+    let n = e1.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let e1 = e1.map(|v| v / n);
+    let e2 = [
+        u[1] * e1[2] - u[2] * e1[1],
+        u[2] * e1[0] - u[0] * e1[2],
+        u[0] * e1[1] - u[1] * e1[0],
+    ];
+    (e1, e2)
 }
 
 /// Appends the points of a polyline: ⌊L/dp + ½⌋ (at least 1) even intervals per segment, a
