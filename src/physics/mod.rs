@@ -9,4 +9,5 @@ pub mod mdbc;
 pub mod pair;
 pub mod scheme;
 pub mod shifting;
+pub mod shifting_adv;
 pub mod sps;
