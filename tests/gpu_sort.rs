@@ -38,6 +38,7 @@ fn scheme(dim: Dim, h: f64) -> Scheme {
         rhop_out: (700.0, 1300.0),
         accinputs: Vec::new(),
         shifting: None,
+        shifting_adv: None,
         sps: None,
         mdbc: None,
         dt_table: None,

@@ -9,6 +9,7 @@ use super::dt_file::DtTable;
 use super::kernels::{Dim, Kernel, KernelKind};
 use super::mdbc::{Mdbc, SlipMode};
 use super::shifting::{ShiftMode, Shifting};
+use super::shifting_adv::ShiftingAdv;
 use super::sps::Sps;
 use crate::motion::BoundAccInput;
 use crate::solver::periodic::Periodic;
@@ -110,6 +111,8 @@ pub struct Scheme {
     pub accinputs: Vec<BoundAccInput>,
     /// Particle shifting (`Shifting` 1–3), or none.
     pub shifting: Option<Shifting>,
+    /// Advanced shifting (`Shifting=4`, CPU backend only), or none.
+    pub shifting_adv: Option<ShiftingAdv>,
     /// The SPS turbulence term of `ViscoTreatment=2` (with `Viscosity::Laminar`), or none.
     pub sps: Option<Sps>,
     /// mDBC (`Boundary=2`), or none for DBC.
@@ -202,9 +205,14 @@ impl Scheme {
             ("AccInputs".into(), self.accinputs.len().to_string()),
             (
                 "Shifting".into(),
-                match self.shifting {
-                    None => "None".into(),
-                    Some(s) => format!(
+                match (self.shifting, self.shifting_adv) {
+                    (None, Some(a)) => format!(
+                        "Advanced (ShiftAdvCoef={}, ShiftAdvALE={})",
+                        a.coef,
+                        u8::from(a.ale)
+                    ),
+                    (None, None) => "None".into(),
+                    (Some(s), _) => format!(
                         "{} (ShiftCoef={}, ShiftTFS={})",
                         match s.mode {
                             ShiftMode::NoBound => "NoBound",

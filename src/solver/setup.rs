@@ -12,6 +12,7 @@ use crate::physics::kernels::{Dim, KernelKind};
 use crate::physics::mdbc::{Mdbc, SlipMode};
 use crate::physics::scheme::{Diffusion, Integrator, Scheme, Viscosity};
 use crate::physics::shifting::{ShiftMode, Shifting};
+use crate::physics::shifting_adv::ShiftingAdv;
 use crate::physics::sps::Sps;
 
 use super::initialize::{apply_initialize, InitializeError};
@@ -199,25 +200,6 @@ pub fn setup(case: &Case, data: &ParticleData) -> Result<RunSetup, SetupError> {
             })?)
         }
     };
-    let shifting = match code("Shifting") {
-        0 => None,
-        c @ 1..=3 => Some(Shifting {
-            mode: match c {
-                1 => ShiftMode::NoBound,
-                2 => ShiftMode::NoFixed,
-                _ => ShiftMode::Full,
-            },
-            coef: prm.num("ShiftCoef").unwrap_or(-2.0),
-            tfs: prm.num("ShiftTFS").unwrap_or(0.0),
-        }),
-        c => {
-            return Err(unsupported(
-                "Shifting",
-                c.to_string(),
-                "only the shifting modes 1 (NoBound), 2 (NoFixed) and 3 (Full) are implemented",
-            ))
-        }
-    };
     let dim = Dim::from_data2d(consts.data2d);
     let kernel = match code("Kernel") {
         1 => KernelKind::CubicSpline,
@@ -245,6 +227,32 @@ pub fn setup(case: &Case, data: &ParticleData) -> Result<RunSetup, SetupError> {
         _ => Integrator::Verlet {
             steps: prm.num("VerletSteps").unwrap_or(40.0).max(1.0) as u32,
         },
+    };
+    let (shifting, shifting_adv) = match code("Shifting") {
+        0 => (None, None),
+        c @ 1..=3 => (
+            Some(Shifting {
+                mode: match c {
+                    1 => ShiftMode::NoBound,
+                    2 => ShiftMode::NoFixed,
+                    _ => ShiftMode::Full,
+                },
+                coef: prm.num("ShiftCoef").unwrap_or(-2.0),
+                tfs: prm.num("ShiftTFS").unwrap_or(0.0),
+            }),
+            None,
+        ),
+        4 => (
+            None,
+            Some(advanced_shifting(prm, integrator, &unsupported)?),
+        ),
+        c => {
+            return Err(unsupported(
+                "Shifting",
+                c.to_string(),
+                "the shifting modes are 1 (NoBound), 2 (NoFixed), 3 (Full) and 4 (advanced)",
+            ))
+        }
     };
     if diffusion == Diffusion::Renormalised && matches!(integrator, Integrator::Verlet { .. }) {
         warnings.push(format!("{file}: DensityDTRenormalised with StepAlgorithm=1 (Verlet): the leapfrog density update can amplify the diffusion's high-frequency modes in long runs; StepAlgorithm=2 (symplectic) is the tested pairing"));
@@ -290,6 +298,7 @@ pub fn setup(case: &Case, data: &ParticleData) -> Result<RunSetup, SetupError> {
         ),
         accinputs: bind_accinputs(&file, &case.special.accinputs, processed)?,
         shifting,
+        shifting_adv,
         sps: (code("ViscoTreatment") == 2).then(|| Sps::new(consts.dp, dim)),
         mdbc,
         periodic: Periodic::default(),
@@ -441,6 +450,34 @@ pub fn expected_speed(state: &ParticleState, gravity: [f64; 3]) -> Option<f64> {
         .fold(f64::NEG_INFINITY, f64::max);
     let bottom = state.pos.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
     (g > 0.0 && top.is_finite() && top > bottom).then(|| (2.0 * g * (top - bottom)).sqrt())
+}
+
+/// The advanced shifting of `Shifting=4`: `ShiftAdvCoef` and `ShiftAdvALE`; the non-conservative
+/// pressure (`ShiftAdvNCPress=1`) is not implemented, and with Verlet DualSPHysics never runs the
+/// pre-loop that computes the shift, so both are refused rather than run differently.
+fn advanced_shifting(
+    prm: &crate::case::parameters::Parameters,
+    integrator: Integrator,
+    unsupported: &dyn Fn(&str, String, &str) -> SetupError,
+) -> Result<ShiftingAdv, SetupError> {
+    if prm.code("ShiftAdvNCPress").unwrap_or(0) != 0 {
+        return Err(unsupported(
+            "ShiftAdvNCPress",
+            "1".into(),
+            "the non-conservative pressure gradient of advanced shifting is not implemented; use ShiftAdvNCPress=0",
+        ));
+    }
+    if integrator != Integrator::Symplectic {
+        return Err(unsupported(
+            "Shifting",
+            "4".into(),
+            "advanced shifting needs StepAlgorithm=2 (symplectic): DualSPHysics computes it in the symplectic predictor only and never shifts under Verlet",
+        ));
+    }
+    Ok(ShiftingAdv {
+        coef: prm.num("ShiftAdvCoef").unwrap_or(-0.01),
+        ale: prm.code("ShiftAdvALE").unwrap_or(0) != 0,
+    })
 }
 
 /// The mDBC settings of `Boundary=2`: slip mode 1 only, and the file's `BoundNor` vectors by

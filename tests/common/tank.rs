@@ -67,6 +67,10 @@ pub struct Checked {
     pub worst_pressure_error: f64,
     /// The run's `Run.out`.
     pub run_out: String,
+    /// The highest fluid particle at the start [m].
+    pub initial_top: f64,
+    /// The fluid positions of the last PART.
+    pub final_fluid: Vec<[f64; 3]>,
 }
 
 /// Runs the settled-tank check (see the file doc) on a tank of inner width `w` filled to `depth`,
@@ -80,14 +84,22 @@ pub fn check_tank(
     depth: f64,
     extra: &[&str],
 ) -> Checked {
-    let (tmax, tout) = (1.0, 0.05);
+    let xml = tank_xml(three_d, dp, coefh, w, depth, 1.0, 0.05);
+    check_tank_xml(tag, three_d, dp, w, &xml, extra)
+}
+
+/// [`check_tank`] on a given [`tank_xml`] (1 s, PARTs every 0.05 s) of spacing `dp` and inner
+/// width `w`, e.g. with extra parameters.
+pub fn check_tank_xml(
+    tag: &str,
+    three_d: bool,
+    dp: f64,
+    w: f64,
+    xml: &str,
+    extra: &[&str],
+) -> Checked {
     let dir = temp_dir(tag);
-    let out = run_definition(
-        &dir,
-        "Tank",
-        &tank_xml(three_d, dp, coefh, w, depth, tmax, tout),
-        extra,
-    );
+    let out = run_definition(&dir, "Tank", xml, extra);
     let parts = parts(&out);
     assert_eq!(parts.len(), 21, "PARTs at 0, 0.05, …, 1 s");
     let first = &parts[0].data;
@@ -193,9 +205,17 @@ pub fn check_tank(
         worst = worst.max(err);
     }
     let run_out = std::fs::read_to_string(out.join("Run.out")).unwrap_or_default();
+    let initial_top = fluid(&parts[0])
+        .iter()
+        .map(|&i| parts[0].data.pos[i][2])
+        .fold(f64::MIN, f64::max);
+    let last = &parts[parts.len() - 1];
+    let final_fluid = fluid(last).iter().map(|&i| last.data.pos[i]).collect();
     let _ = std::fs::remove_dir_all(&dir);
     Checked {
         worst_pressure_error: worst,
         run_out,
+        initial_top,
+        final_fluid,
     }
 }

@@ -1,6 +1,7 @@
 //! The neighbour passes of one force evaluation on the CPU (rayon, gather only): the fluid pass
 //! (momentum, continuity, density diffusion), the boundary pass (DBC continuity), the mDBC ghost
-//! node pass and, for δ-SPH, the renormalised density gradient pass. Every pair term is a call into
+//! node pass, for δ-SPH the renormalised density gradient pass and, for advanced shifting, its
+//! free-surface passes. Every pair term is a call into
 //! [`crate::physics::pair`]; which terms exist is fixed by the generic parameters, chosen once per
 //! run by [`super::dispatch`].
 
@@ -10,6 +11,9 @@ use crate::physics::kernels::Dim;
 use crate::physics::mdbc::{self, GhostSums, SlipSums, WallConsts};
 use crate::physics::pair::{self, KernelFn};
 use crate::physics::shifting::{ShiftSums, Shifting};
+use crate::physics::shifting_adv::{
+    ale_pair, umbrella_hit, DetectSums, FsType, Preloop, PreloopSums,
+};
 use crate::physics::sps::{self, Sps, Sym};
 use crate::solver::grid::CellGrid;
 use crate::solver::periodic::Periodic;
@@ -729,5 +733,137 @@ pub fn sps_pass<K: KernelFn>(inp: &PassInput<K>, sps: &Sps, out: &mut [Sym]) {
                 sps::add_strain(&mut strain, mass / pj.rho, sub(pi.vel, vj), fr);
             });
             *o = sps.tau_over_rho2(&strain, pi.rho);
+        });
+}
+
+/// Advanced shifting, detection ([`crate::physics::shifting_adv::DetectSums`]): the type and
+/// outward normal of every fluid particle whose provisional type `types[f]` is not internal, over
+/// all its neighbours; the others are internal with no normal.
+pub fn fs_detect_pass<K: KernelFn>(
+    inp: &PassInput<K>,
+    (dim, h, dp): (Dim, f64, f64),
+    types: &[FsType],
+    out: &mut [(FsType, [f64; 3])],
+) {
+    out.par_iter_mut()
+        .zip(types.par_iter())
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, (o, &t))| {
+            if t == FsType::Internal {
+                *o = (FsType::Internal, [0.0; 3]);
+                return;
+            }
+            let pi = inp.packed[inp.nb + f];
+            let mut sums = DetectSums::default();
+            for_each_neighbour(inp, pi.pos, |j, mass, _, dr| {
+                let fac = inp.kernel.fac(dot(dr, dr));
+                let fr = [fac * dr[0], fac * dr[1], fac * dr[2]];
+                sums.add(mass / inp.packed[j].rho, dr, fr);
+            });
+            *o = sums.classify(dim, h, dp);
+        });
+}
+
+/// Advanced shifting, umbrella test ([`crate::physics::shifting_adv::umbrella_hit`]): a surface
+/// particle of `fs` with any neighbour in its umbrella region becomes internal (in place).
+pub fn umbrella_pass<K: KernelFn>(
+    inp: &PassInput<K>,
+    (dim, h): (Dim, f64),
+    fs: &mut [(FsType, [f64; 3])],
+) {
+    let hits: Vec<bool> = fs
+        .par_iter()
+        .enumerate()
+        .with_min_len(256)
+        .map(|(f, &(t, n))| {
+            if t != FsType::Surface {
+                return false;
+            }
+            let pi = inp.packed[inp.nb + f];
+            let mut hit = false;
+            for_each_neighbour(inp, pi.pos, |_, _, _, dr| {
+                hit |= umbrella_hit(dr, n, h, dim);
+            });
+            hit
+        })
+        .collect();
+    for (o, hit) in fs.iter_mut().zip(hits) {
+        if hit {
+            o.0 = FsType::Internal;
+        }
+    }
+}
+
+/// Advanced shifting, pre-loop ([`crate::physics::shifting_adv::PreloopSums`]): the final type,
+/// normal, surface distance and concentration gradient of every fluid particle, from the types and
+/// normals `fs` after the umbrella test.
+pub fn preloop_pass<K: KernelFn>(
+    inp: &PassInput<K>,
+    h: f64,
+    fs: &[(FsType, [f64; 3])],
+    out: &mut [Preloop],
+) {
+    let nb = inp.nb;
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, o)| {
+            let pi = inp.packed[nb + f];
+            let mut sums = PreloopSums::new(h);
+            for_each_neighbour(inp, pi.pos, |j, mass, bound, dr| {
+                let rr2 = dot(dr, dr);
+                let (w, fac) = inp.kernel.w_fac(rr2);
+                let fr = [fac * dr[0], fac * dr[1], fac * dr[2]];
+                let vol = mass / inp.packed[j].rho;
+                if bound {
+                    sums.add_bound(vol, fr);
+                } else {
+                    sums.add_fluid(vol, rr2.sqrt(), w, fr, fs[f], fs[j - nb]);
+                }
+            });
+            *o = sums.finish(fs[f].0, fs[f].1);
+        });
+}
+
+/// Advanced shifting in the force evaluation: the position divergence ∇·r of every fluid
+/// particle over all its neighbours (`div`, for the provisional types) and, when `ale`, the ALE
+/// terms ([`crate::physics::shifting_adv::ale_pair`]) with the shifting velocities `shift_vel`
+/// (fluid order) added to the rates.
+pub fn adv_force_pass<K: KernelFn>(
+    inp: &PassInput<K>,
+    ale: bool,
+    shift_vel: &[[f64; 3]],
+    rates: &mut [FluidRate],
+    div: &mut [f64],
+) {
+    let nb = inp.nb;
+    let rho0 = inp.c.rho0;
+    rates
+        .par_iter_mut()
+        .zip(div.par_iter_mut())
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, (r, d))| {
+            let pi = inp.packed[nb + f];
+            let ui = shift_vel[f];
+            let mut div_r = 0.0;
+            for_each_neighbour(inp, pi.pos, |j, mass, bound, dr| {
+                let pj = &inp.packed[j];
+                let fac = inp.kernel.fac(dot(dr, dr));
+                let fr = [fac * dr[0], fac * dr[1], fac * dr[2]];
+                let vol = mass / pj.rho;
+                div_r -= vol * dot(dr, fr);
+                if ale {
+                    let uj = if bound { [0.0; 3] } else { shift_vel[j - nb] };
+                    let (a, ar) =
+                        ale_pair(rho0, vol, fr, (pi.rho, pi.vel, ui), (pj.rho, pj.vel, uj));
+                    for (acc, ak) in r.ace.iter_mut().zip(a) {
+                        *acc += ak;
+                    }
+                    r.ar += ar;
+                }
+            });
+            *d = div_r;
         });
 }

@@ -19,6 +19,7 @@ use crate::physics::mdbc::WallConsts;
 use crate::physics::pair::{CubicFn, KernelFn, WendlandFn};
 use crate::physics::scheme::{Diffusion, Integrator, Scheme, Viscosity};
 use crate::physics::shifting::{ShiftMode, ShiftSums};
+use crate::physics::shifting_adv::{provisional_type, FsType, Preloop};
 use crate::solver::grid::CellGrid;
 use crate::solver::state::{Excluded, MovingBody, OutReason, ParticleState};
 use interact::{FluidRate, NearPos, Packed, PairConsts, PassInput, WallInput, WallPair};
@@ -43,6 +44,31 @@ struct Aux {
     rho: Vec<f64>,
     /// Symplectic: xⁿ.
     pos: Vec<[f64; 3]>,
+}
+
+/// Which force evaluation of a step runs: advanced shifting does different work in each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    /// The symplectic predictor: the free-surface pre-loop and the shifting velocities first.
+    Predictor,
+    /// The symplectic corrector: the provisional surface types after the forces.
+    Corrector,
+    /// Any other evaluation (Verlet, pair counts).
+    Other,
+}
+
+/// The per-particle state of advanced shifting (`Shifting=4`), fluid particles in sorted order.
+#[derive(Debug, Clone, Default)]
+struct AdvShift {
+    /// The free-surface type: provisional after a corrector, final after a pre-loop.
+    fstype: Vec<FsType>,
+    /// The shifting velocity δu of the current step (zero in the first step).
+    shift_vel: Vec<[f64; 3]>,
+    /// ∇·r of the last force evaluation.
+    div: Vec<f64>,
+    /// Whether a corrector has set the provisional types (DualSPHysics skips the pre-loop in
+    /// the first step).
+    primed: bool,
 }
 
 /// The rates of one force evaluation.
@@ -87,6 +113,8 @@ pub struct CpuBackend {
     /// mDBC2: what the fluid pass reads of every boundary particle (sorted order), refitted
     /// with the densities; empty otherwise.
     walls: Vec<WallPair>,
+    /// Advanced shifting's state (`None` without `Shifting=4`).
+    adv: Option<AdvShift>,
     /// Time per phase.
     pub times: PhaseTimes,
 }
@@ -128,7 +156,17 @@ impl CpuBackend {
             Some(m) if m.is_mdbc2() => vec![[0.0; 3]; state.nb],
             _ => Vec::new(),
         };
+        let adv = scheme.shifting_adv.map(|_| {
+            let nf = state.nfluid();
+            AdvShift {
+                fstype: vec![FsType::Isolated; nf],
+                shift_vel: vec![[0.0; 3]; nf],
+                div: vec![0.0; nf],
+                primed: false,
+            }
+        });
         CpuBackend {
+            adv,
             scheme,
             consts,
             state,
@@ -169,12 +207,19 @@ impl CpuBackend {
             let w = &self.walls;
             self.walls = perm[..s.nb].iter().map(|&i| w[i as usize]).collect();
         }
+        if let Some(adv) = &mut self.adv {
+            let nb = s.nb;
+            let fluid = |i: &u32| *i as usize - nb;
+            adv.fstype = perm[nb..].iter().map(|i| adv.fstype[fluid(i)]).collect();
+            adv.shift_vel = perm[nb..].iter().map(|i| adv.shift_vel[fluid(i)]).collect();
+        }
         self.times.sort += t0.elapsed();
     }
 
     /// One force evaluation on the current (sorted) state; `correct_walls`: run the mDBC
-    /// correction of the boundary densities first (when the scheme has mDBC).
-    fn forces(&mut self, correct_walls: bool) {
+    /// correction of the boundary densities first (when the scheme has mDBC); `stage`: which
+    /// evaluation of the step this is (advanced shifting's passes depend on it).
+    fn forces(&mut self, correct_walls: bool, stage: Stage) {
         let t0 = Instant::now();
         let s = &self.state;
         let sc = &self.scheme;
@@ -205,9 +250,22 @@ impl CpuBackend {
         let nb = self.state.nb;
         self.rates.fluid.resize(nf, FluidRate::default());
         self.rates.bound.resize(nb, (0.0, 0.0));
-        match sc.kernel {
-            KernelKind::Wendland => self.passes(WendlandFn::new(sc.dim, sc.h)),
-            KernelKind::CubicSpline => self.passes(CubicFn::new(sc.dim, sc.h)),
+        let (kind, dim, h) = (sc.kernel, sc.dim, sc.h);
+        if self.adv.is_some() {
+            match kind {
+                KernelKind::Wendland => self.adv_preloop(WendlandFn::new(dim, h), stage),
+                KernelKind::CubicSpline => self.adv_preloop(CubicFn::new(dim, h), stage),
+            }
+        }
+        match kind {
+            KernelKind::Wendland => self.passes(WendlandFn::new(dim, h)),
+            KernelKind::CubicSpline => self.passes(CubicFn::new(dim, h)),
+        }
+        if self.adv.is_some() {
+            match kind {
+                KernelKind::Wendland => self.adv_forces(WendlandFn::new(dim, h), stage),
+                KernelKind::CubicSpline => self.adv_forces(CubicFn::new(dim, h), stage),
+            }
         }
         self.add_accinputs();
         self.times.forces += t0.elapsed();
@@ -386,6 +444,84 @@ impl CpuBackend {
         }
     }
 
+    /// Advanced shifting before the forces of the predictor: the shifting velocities are reset
+    /// and, once a corrector has given the provisional types, recomputed by the free-surface
+    /// detection, the umbrella test and the pre-loop (`PreLoopProcedure`) over the step's Δt.
+    fn adv_preloop<K: KernelFn>(&mut self, kernel: K, stage: Stage) {
+        let Some(mut adv) = self.adv.take() else {
+            return;
+        };
+        if stage == Stage::Predictor {
+            adv.shift_vel.iter_mut().for_each(|u| *u = [0.0; 3]);
+        }
+        if stage == Stage::Predictor && adv.primed {
+            let sc = &self.scheme;
+            let inp = PassInput {
+                kernel,
+                grid: &self.grid,
+                packed: &self.packed,
+                nb: self.state.nb,
+                c: self.consts,
+                grad: &[],
+                tau: &[],
+                peri: &sc.periodic,
+                near: &self.near,
+                walls: &self.walls,
+            };
+            let nf = adv.fstype.len();
+            let mut fs = vec![(FsType::Internal, [0.0; 3]); nf];
+            interact::fs_detect_pass(&inp, (sc.dim, sc.h, sc.dp), &adv.fstype, &mut fs);
+            interact::umbrella_pass(&inp, (sc.dim, sc.h), &mut fs);
+            let mut pre = vec![Preloop::default(); nf];
+            interact::preloop_pass(&inp, sc.h, &fs, &mut pre);
+            let (dt, h, dp, dim) = (self.symplectic_dt, sc.h, sc.dp, sc.dim);
+            if let Some(cfg) = sc.shifting_adv {
+                adv.shift_vel
+                    .par_iter_mut()
+                    .zip(adv.fstype.par_iter_mut())
+                    .zip(pre.par_iter())
+                    .for_each(|((u, t), p)| {
+                        *u = cfg.shift_velocity(p, dt, h, dp, dim);
+                        *t = p.fstype;
+                    });
+            }
+        }
+        self.adv = Some(adv);
+    }
+
+    /// Advanced shifting in the forces: the ALE terms (with `ShiftAdvALE`) and ∇·r; after the
+    /// corrector's forces, the provisional types of the next step (`ComputeFsType`).
+    fn adv_forces<K: KernelFn>(&mut self, kernel: K, stage: Stage) {
+        let (Some(mut adv), Some(cfg)) = (self.adv.take(), self.scheme.shifting_adv) else {
+            return;
+        };
+        if cfg.ale || stage == Stage::Corrector {
+            let inp = PassInput {
+                kernel,
+                grid: &self.grid,
+                packed: &self.packed,
+                nb: self.state.nb,
+                c: self.consts,
+                grad: &[],
+                tau: &[],
+                peri: &self.scheme.periodic,
+                near: &self.near,
+                walls: &self.walls,
+            };
+            let (ale, vel) = (cfg.ale, &adv.shift_vel);
+            interact::adv_force_pass(&inp, ale, vel, &mut self.rates.fluid, &mut adv.div);
+        }
+        if stage == Stage::Corrector {
+            let dim = self.scheme.dim;
+            adv.fstype
+                .par_iter_mut()
+                .zip(adv.div.par_iter())
+                .for_each(|(t, &d)| *t = provisional_type(d, dim));
+            adv.primed = true;
+        }
+        self.adv = Some(adv);
+    }
+
     /// The shifting displacements of the fluid particles over `dt` with their current
     /// velocities (empty without shifting).
     fn shifts(&self, dt: f64) -> Vec<[f64; 3]> {
@@ -431,7 +567,7 @@ impl CpuBackend {
 
     /// The Verlet step: forces, Δt, update.
     fn step_verlet(&mut self, steps: u32) -> (f64, bool) {
-        self.forces(true);
+        self.forces(true, Stage::Other);
         let (dt, floored) = self.dt();
         let t0 = Instant::now();
         self.verlet_step += 1;
@@ -486,7 +622,7 @@ impl CpuBackend {
         let rho0 = self.scheme.rho0;
         // Predictor.
         self.sort();
-        self.forces(true);
+        self.forces(true, Stage::Predictor);
         let (dt_p, floored_p) = self.dt();
         let t0 = Instant::now();
         let shifts = self.shifts(0.5 * dt);
@@ -514,10 +650,11 @@ impl CpuBackend {
         // Corrector.
         self.sort();
         let corrector_walls = self.scheme.mdbc.as_ref().is_some_and(|m| m.corrector);
-        self.forces(corrector_walls);
+        self.forces(corrector_walls, Stage::Corrector);
         let (dt_c, floored_c) = self.dt();
         let t0 = Instant::now();
         let shifts = self.shifts(dt);
+        let adv_vel = self.adv.as_ref().map(|a| &a.shift_vel[..]).unwrap_or(&[]);
         {
             let s = &mut self.state;
             let a = &self.aux;
@@ -525,9 +662,10 @@ impl CpuBackend {
             for (f, r) in self.rates.fluid.iter().enumerate() {
                 let i = nb + f;
                 let shift = shifts.get(f).copied().unwrap_or([0.0; 3]);
+                let adv = adv_vel.get(f).copied().unwrap_or([0.0; 3]);
                 for (k, sh) in shift.iter().enumerate() {
                     let vn = a.vel[i][k] + dt * r.ace[k];
-                    s.pos[i][k] = a.pos[i][k] + half * (a.vel[i][k] + vn) + sh;
+                    s.pos[i][k] = a.pos[i][k] + half * (a.vel[i][k] + vn) + sh + adv[k] * dt;
                     s.vel[i][k] = vn;
                 }
                 s.rho[i] = integrate::symplectic_density(a.rho[i], s.rho[i], r.ar, dt);
@@ -659,12 +797,17 @@ impl CpuBackend {
         retain(&mut self.aux.vel, &keep);
         retain(&mut self.aux.rho, &keep);
         retain(&mut self.aux.pos, &keep);
+        if let Some(adv) = &mut self.adv {
+            retain(&mut adv.fstype, &keep[nb..]);
+            retain(&mut adv.shift_vel, &keep[nb..]);
+            retain(&mut adv.div, &keep[nb..]);
+        }
         out
     }
 
     fn count_pairs(&mut self) -> (u64, u64) {
         self.sort();
-        self.forces(false);
+        self.forces(false, Stage::Other);
         let sc = &self.scheme;
         let (grid, packed, nb, c) = (&self.grid, &self.packed, self.state.nb, self.consts);
         match sc.kernel {

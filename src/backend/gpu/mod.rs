@@ -349,6 +349,10 @@ impl GpuBackend {
             !scheme.mdbc.as_ref().is_some_and(|m| m.is_mdbc2()),
             "mDBC with no-slip or free-slip walls (SlipMode 2, 3) runs on the CPU backend only; run without -gpu, or use SlipMode=1 on the GPU"
         );
+        anyhow::ensure!(
+            scheme.shifting_adv.is_none(),
+            "advanced shifting (Shifting=4, with ShiftAdvCoef/ShiftAdvALE) runs on the CPU backend only; run without -gpu, or use Shifting 1-3 on the GPU"
+        );
         let dims = grid_dims(domain, 2.0 * scheme.h, scheme.dim);
         let ncells = dims
             .iter()

@@ -1,0 +1,262 @@
+//! Advanced shifting (`Shifting=4`, `ShiftAdvCoef`, `ShiftAdvALE`) on the CPU backend.
+//!
+//! - A settled 2D hydrostatic tank with advanced shifting and the ALE terms: the pressure still
+//!   follows ρ0·g·(H − z) (every band within 3%), no particle leaves, and the free surface keeps
+//!   its particles: none rises above the initial top row and every one still has a neighbour
+//!   within 1.5·dp (nothing is shifted off the surface).
+//! - Shifting is active: a few hundred steps of the same tank with and without it end at
+//!   different positions, by less than a spacing.
+//! - The corpus case `CaseSloshingAdvALE` (SPHERIC 10 rolling tank, mDBC, Fourtakas full,
+//!   `Shifting=4` with ALE) runs its first second at `-dp:0.008` without excluding fluid, the
+//!   fluid staying in the tank.
+//! - What is not implemented is refused by name: `ShiftAdvNCPress=1`, Verlet with `Shifting=4`,
+//!   and the GPU backend.
+
+mod common;
+
+use common::gpu::processed_setup;
+use common::run::{parts, run_definition, temp_dir};
+use common::tank::{check_tank_xml, tank_xml};
+use deltasph::backend::cpu::CpuBackend;
+use deltasph::backend::Backend;
+use deltasph::runner::motion::CaseMotion;
+
+const DP: f64 = 0.02;
+const W: f64 = 0.4;
+
+/// The 2D tank of [`tank_xml`] (0.4 m wide, 0.3 m deep, 1 s) with `extra` parameter lines.
+fn tank(extra: &[(&str, &str)]) -> String {
+    let lines: String = extra
+        .iter()
+        .map(|(k, v)| format!("      <parameter key=\"{k}\" value=\"{v}\" />\n"))
+        .collect();
+    tank_xml(false, DP, 1.5, W, 0.3, 1.0, 0.05).replacen(
+        "    </parameters>",
+        &format!("{lines}    </parameters>"),
+        1,
+    )
+}
+
+const ADV_ALE: [(&str, &str); 3] = [
+    ("Shifting", "4"),
+    ("ShiftAdvCoef", "-0.01"),
+    ("ShiftAdvALE", "1"),
+];
+
+#[test]
+fn a_hydrostatic_tank_with_advanced_shifting_keeps_its_pressure_and_its_surface() {
+    let c = check_tank_xml("shiftadv-tank", false, DP, W, &tank(&ADV_ALE), &["-cpu"]);
+    eprintln!("worst band error {:.2}%", 100.0 * c.worst_pressure_error);
+    assert!(
+        c.run_out
+            .contains("Advanced (ShiftAdvCoef=-0.01, ShiftAdvALE=1)"),
+        "the run log names the shifting"
+    );
+    assert!(
+        c.worst_pressure_error < 0.03,
+        "pressure off ρ0·g·(H − z) by {:.2}%",
+        100.0 * c.worst_pressure_error
+    );
+    let top = c.final_fluid.iter().map(|p| p[2]).fold(f64::MIN, f64::max);
+    eprintln!(
+        "top fluid particle: {:.4} m at the start, {top:.4} m at 1 s",
+        c.initial_top
+    );
+    assert!(
+        top <= c.initial_top + 0.25 * DP,
+        "a particle rose off the surface: {top:.4} m against {:.4} m",
+        c.initial_top
+    );
+    let loners: Vec<&[f64; 3]> = c
+        .final_fluid
+        .iter()
+        .filter(|p| {
+            !c.final_fluid.iter().any(|q| {
+                q != *p && (p[0] - q[0]).powi(2) + (p[2] - q[2]).powi(2) < (1.5 * DP).powi(2)
+            })
+        })
+        .collect();
+    assert!(
+        loners.is_empty(),
+        "particles detached from the fluid: {loners:?}"
+    );
+}
+
+#[test]
+fn advanced_shifting_moves_the_particles_by_less_than_a_spacing() {
+    let dir = temp_dir("shiftadv-active");
+    let (case, s) = processed_setup(&dir, "Tank", &tank(&ADV_ALE));
+    assert!(s.scheme.shifting_adv.is_some_and(|a| a.ale));
+    let mut motion = CaseMotion::new(&case, &s.bodies).expect("motion");
+    let mut run = |scheme| {
+        let mut b = CpuBackend::new(scheme, s.state.clone(), s.bodies.clone(), s.domain);
+        let mut t = 0.0;
+        for _ in 0..300 {
+            t += b.step(t, &mut motion).expect("step").dt;
+        }
+        b.state().expect("state").sorted_by_id()
+    };
+    let plain = deltasph::physics::scheme::Scheme {
+        shifting_adv: None,
+        ..s.scheme.clone()
+    };
+    let a = run(s.scheme.clone());
+    let b = run(plain);
+    let nb = a.nb;
+    let d: Vec<f64> = (nb..a.len())
+        .map(|i| ((a.pos[i][0] - b.pos[i][0]).powi(2) + (a.pos[i][2] - b.pos[i][2]).powi(2)).sqrt())
+        .collect();
+    let (mean, max) = (
+        d.iter().sum::<f64>() / d.len() as f64,
+        d.iter().cloned().fold(0.0, f64::max),
+    );
+    eprintln!("shifted against unshifted after 300 steps: mean {mean:.3e} m, max {max:.3e} m");
+    assert_eq!(a.len(), b.len(), "no particle left either run");
+    assert!(
+        mean > 1e-7,
+        "advanced shifting changed nothing (mean {mean:.3e} m)"
+    );
+    assert!(max < DP, "a particle moved a spacing or more ({max:.3e} m)");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_corpus_sloshing_case_with_advanced_shifting_runs_without_losing_fluid() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let corpus = shared.join("compat-corpus/dualsphysics");
+    let dir = temp_dir("shiftadv-sloshing");
+    // The case names the roll-angle file of the SPHERIC 10 sloshing cases.
+    std::fs::copy(
+        corpus.join("CaseSloshingMotion/CaseSloshingMotionData.dat"),
+        dir.join("SloshingMotionData.dat"),
+    )
+    .expect("copy the roll-angle file");
+    let xml = std::fs::read_to_string(corpus.join("CaseSloshingAdvALE/CaseSloshingAdvALE_Def.xml"))
+        .expect("case");
+    let out = run_definition(
+        &dir,
+        "CaseSloshingAdvALE",
+        &xml,
+        &["-dp:0.008", "-tout:0.1", "-tmax:1", "-cpu"],
+    );
+    let all = parts(&out);
+    let (first, last) = (&all[0], all.last().expect("PARTs"));
+    assert!(
+        last.stats.timestep >= 1.0 - 1e-6,
+        "stopped at {}",
+        last.stats.timestep
+    );
+    let nb = (first.data.nfixed + first.data.nmoving) as usize;
+    let nfluid = first.data.idp.len() - nb;
+    let fluid_last: Vec<usize> = (0..last.data.idp.len())
+        .filter(|&i| last.data.idp[i] as usize >= nb)
+        .collect();
+    assert_eq!(fluid_last.len(), nfluid, "fluid particles were excluded");
+    assert_eq!(last.stats.nout, 0, "PartOut holds excluded particles");
+    // In the tank's frame (roll about y through the origin; the bottom row gives the angle)
+    // every fluid particle lies inside the inner box of 0.9 × 0.512 m.
+    let is_wall = |id: u32| (id as usize) < nb;
+    let zmin = (0..first.data.idp.len())
+        .filter(|&i| is_wall(first.data.idp[i]))
+        .map(|i| first.data.pos[i][2])
+        .fold(f64::INFINITY, f64::min);
+    let bottom: Vec<[f64; 3]> = (0..first.data.idp.len())
+        .filter(|&i| is_wall(first.data.idp[i]) && (first.data.pos[i][2] - zmin).abs() < 1e-3)
+        .map(|i| {
+            let id = first.data.idp[i];
+            let j = last
+                .data
+                .idp
+                .iter()
+                .position(|&x| x == id)
+                .expect("wall particle");
+            last.data.pos[j]
+        })
+        .collect();
+    assert!(bottom.len() > 10, "the bottom wall row is found");
+    let (l, r) = bottom.iter().fold((bottom[0], bottom[0]), |(l, r), p| {
+        (
+            if p[0] < l[0] { *p } else { l },
+            if p[0] > r[0] { *p } else { r },
+        )
+    });
+    let angle = (r[2] - l[2]).atan2(r[0] - l[0]);
+    let (c, s) = (angle.cos(), angle.sin());
+    let mut worst: f64 = 0.0;
+    for &i in &fluid_last {
+        let p = last.data.pos[i];
+        let (x, z) = (c * p[0] + s * p[2], -s * p[0] + c * p[2]);
+        worst = worst.max(x.abs() - 0.45).max(-z).max(z - 0.512);
+    }
+    eprintln!(
+        "roll angle at 1 s {:.2}°, fluid beyond the inner box by at most {worst:.4} m",
+        angle.to_degrees()
+    );
+    assert!(
+        worst < 0.5 * 0.008,
+        "fluid outside the tank by {worst:.4} m"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn what_advanced_shifting_does_not_implement_is_refused_by_name() {
+    let dir = temp_dir("shiftadv-refused");
+    let refused = |name: &str, xml: String, key: &str| {
+        let def = dir.join(format!("{name}_Def.xml"));
+        std::fs::write(&def, xml).expect("write");
+        let base = dir.join(name);
+        let code = deltasph::cli::main(vec![
+            "deltasph".into(),
+            "gencase".into(),
+            def.into_os_string(),
+            base.clone().into_os_string(),
+        ]);
+        assert_eq!(code, 0);
+        let loaded = deltasph::case::load(&base.with_extension("xml"), &Default::default());
+        let case = loaded.case.expect("case");
+        let data = deltasph::io::particles::read(base.with_extension("bi4")).expect("bi4");
+        let err = deltasph::solver::setup::setup(&case, &data)
+            .err()
+            .unwrap_or_else(|| panic!("{name}: the case should be refused"))
+            .to_string();
+        assert!(err.contains(key), "{name}: the message names {key}: {err}");
+    };
+    refused(
+        "NcPress",
+        tank(&[("Shifting", "4"), ("ShiftAdvNCPress", "1")]),
+        "ShiftAdvNCPress=1",
+    );
+    refused(
+        "Verlet",
+        tank(&[("Shifting", "4")]).replacen(
+            r#"key="StepAlgorithm" value="2""#,
+            r#"key="StepAlgorithm" value="1""#,
+            1,
+        ),
+        "StepAlgorithm=2",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_gpu_backend_refuses_advanced_shifting_by_name() {
+    let Some(ctx) = common::gpu::gpu_context() else {
+        return;
+    };
+    let dir = temp_dir("shiftadv-gpu");
+    let (_, s) = processed_setup(&dir, "Tank", &tank(&ADV_ALE));
+    let err = deltasph::backend::gpu::GpuBackend::with_context(
+        ctx, s.scheme, s.state, s.bodies, s.domain,
+    )
+    .err()
+    .expect("Shifting=4 is refused on the GPU")
+    .to_string();
+    assert!(
+        err.contains("Shifting=4") && err.contains("CPU backend"),
+        "the message names the key and the way out: {err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
