@@ -361,6 +361,10 @@ impl GpuBackend {
             state.rho.len(),
             state.nb
         );
+        anyhow::ensure!(
+            scheme.shifting_adv.is_none(),
+            "advanced shifting (Shifting=4, with ShiftAdvCoef/ShiftAdvALE) runs on the CPU backend only; run without -gpu, or use Shifting 1-3 on the GPU"
+        );
         let dims = grid_dims(domain, 2.0 * scheme.h, scheme.dim);
         let ncells = dims
             .iter()
