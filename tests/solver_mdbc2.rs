@@ -153,13 +153,101 @@ fn setup_channel(
     s
 }
 
+/// No moving bodies.
+struct Still;
+
+impl deltasph::backend::PoseSource for Still {
+    fn poses(&mut self, _t: f64) -> Vec<deltasph::solver::state::BodyPose> {
+        Vec::new()
+    }
+}
+
+/// One step of the no-slip channel (`StepAlgorithm` `step`, `NoPenetration` `nopen`) after one
+/// bottom-row fluid particle is put inside the floor, 0.1·dp above a first-layer wall particle,
+/// moving down at 0.2 m/s; returns its vertical velocity after the step.
+fn velocity_after_penetrating(tag: &str, step: &str, nopen: &str) -> f64 {
+    use deltasph::backend::Backend;
+    let extra = [
+        ("SlipMode", "2".into()),
+        ("NoPenetration", nopen.into()),
+        ("StepAlgorithm", step.into()),
+    ];
+    let mut s = setup_channel(tag, &extra).expect("the case sets up");
+    let st = &mut s.state;
+    let nb = st.nb;
+    let wall = (0..nb)
+        .filter(|&i| (st.pos[i][2] + DP).abs() < 0.01 * DP)
+        .min_by(|&a, &b| st.pos[a][0].abs().total_cmp(&st.pos[b][0].abs()))
+        .expect("a first-layer floor particle");
+    let fluid = (nb..st.len())
+        .min_by(|&a, &b| {
+            let d = |i: usize| (st.pos[i][0] - st.pos[wall][0]).abs() + st.pos[i][2].abs();
+            d(a).total_cmp(&d(b))
+        })
+        .expect("a bottom-row fluid particle");
+    let id = st.idp[fluid];
+    st.pos[fluid] = [st.pos[wall][0], st.pos[wall][1], -0.9 * DP];
+    st.vel[fluid] = [0.0, 0.0, -0.2];
+    let mut cpu = deltasph::backend::cpu::CpuBackend::new(s.scheme, s.state, s.bodies, s.domain);
+    cpu.step(0.0, &mut Still).expect("the step runs");
+    let after = cpu.state().expect("the state");
+    let k = after
+        .idp
+        .iter()
+        .position(|&i| i == id)
+        .expect("the particle stays");
+    after.vel[k][2]
+}
+
 #[test]
-fn no_penetration_is_refused_by_name() {
+fn no_penetration_turns_back_a_particle_that_crossed_the_wall() {
+    // DualSPHysics' correction mirrors the normal velocity of a particle that has crossed the
+    // wall surface while moving into the wall, replacing the update of that axis. Verlet: the
+    // forces see vⁿ, so v_z = vⁿ_z + 2·(0.2 m/s) = +0.2 m/s exactly (none of its wall neighbours
+    // moves). Symplectic: the corrector's forces see the predicted velocity, already slowed by
+    // half a step of the wall's pressure, and the change is added to vⁿ: the particle is turned
+    // back, by less. Without the correction the particle still sinks after the step (its
+    // pressure push over one Δt ≈ 1e-4 s does not reverse 0.2 m/s), checked so that the test
+    // could fail.
+    for (step, name) in [("1", "Verlet"), ("2", "symplectic")] {
+        let with = velocity_after_penetrating(&format!("mdbc2-nopen-{step}"), step, "1");
+        let without = velocity_after_penetrating(&format!("mdbc2-pen-{step}"), step, "0");
+        eprintln!(
+            "{name}: v_z after one step {with:.4} m/s with NoPenetration, {without:.4} without"
+        );
+        assert!(
+            without < 0.0,
+            "{name}: without the correction v_z = {without}"
+        );
+        if step == "1" {
+            assert!(
+                (with - 0.2).abs() < 1e-9,
+                "{name}: the correction should mirror −0.2 m/s to +0.2 m/s, got {with}"
+            );
+        } else {
+            assert!(
+                with > 0.0,
+                "{name}: the particle is not turned back: v_z = {with}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_gpu_backend_refuses_no_penetration_by_name() {
+    let Some(ctx) = common::gpu::gpu_context() else {
+        return;
+    };
     let extra = [("SlipMode", "2".into()), ("NoPenetration", "1".into())];
-    let err = setup_channel("mdbc2-nopen", &extra)
-        .expect_err("NoPenetration=1 with SlipMode 2 is refused");
+    let s = setup_channel("mdbc2-nopen-gpu", &extra).expect("the case sets up");
+    let err = deltasph::backend::gpu::GpuBackend::with_context(
+        ctx, s.scheme, s.state, s.bodies, s.domain,
+    )
+    .err()
+    .expect("NoPenetration=1 is refused on the GPU")
+    .to_string();
     assert!(
-        err.contains("NoPenetration") && err.contains("not implemented"),
-        "the message names the parameter: {err}"
+        err.contains("NoPenetration=1") && err.contains("CPU backend"),
+        "the message names the key and the way out: {err}"
     );
 }

@@ -25,7 +25,11 @@
 //!   force seen by the wall: p_b = c0²(ρ_g − ρ0) + ρ0 (g − a_b)·n̂ (r_b − g)·n̂, ρ_b = ρ0 + p_b/c0²;
 //! - the Shepard ghost velocity v_g gives the wall velocity v_b = 2·v_motion − v_g (no-slip) or
 //!   v_g (free-slip), of which the viscous term sees the tangential part only; the continuity
-//!   equation keeps the prescribed motion velocity (DualSPHysics' `MDBC2_KEEPVEL`).
+//!   equation keeps the prescribed motion velocity (DualSPHysics' `MDBC2_KEEPVEL`);
+//! - with `NoPenetration=1` ([`NoPenSums`]), a fluid particle that has crossed the wall surface
+//!   next to a wall particle while moving into the wall gets its velocity component along
+//!   each axis of the normal replaced in the update (v = vⁿ + δv), DualSPHysics'
+//!   `ComputeNoPenVel` correction.
 
 use super::kernels::Dim;
 
@@ -59,6 +63,8 @@ pub struct Mdbc {
     pub corrector: bool,
     /// `SlipMode`.
     pub slip: SlipMode,
+    /// `NoPenetration` (mDBC2 only): the no-penetration correction of the fluid velocities.
+    pub no_penetration: bool,
 }
 
 impl Mdbc {
@@ -69,6 +75,7 @@ impl Mdbc {
             ghost0: normals.iter().map(|n| n.map(|v| 2.0 * v)).collect(),
             corrector,
             slip,
+            no_penetration: false,
         }
     }
 
@@ -267,6 +274,63 @@ impl GhostSums {
                 .map(|(c, &ic)| inv[0][c] * self.rhs[ic])
                 .sum(),
         )
+    }
+}
+
+/// A fluid particle's sums of mDBC2's no-penetration correction (`NoPenetration=1`, DualSPHysics
+/// 5.4's `ComputeNoPenVel`) over its boundary neighbours j, per axis: how many neighbours ask for
+/// a correction and the sum of their velocity changes.
+///
+/// Neighbour j counts when it is within 1.25·dp, lies in the first two wall layers
+/// (|n_j| < 1.75·dp, n_j = `BoundNor`, from the particle to the wall surface), and the fluid
+/// particle lies below 0.75·|n_j| along n̂_j, i.e. it has crossed the wall surface. Then for each axis c with
+/// |n̂_c| > 0.001·dp and dr_c·n̂_c < 0.75 (DualSPHysics compares these in metres), if the
+/// particle moves into the wall relative to it (dv_c·n̂_c < 0, dv = v_i − v_motion,j), the
+/// change −(3 − 4·max(|dr_c/n̂_c|, 0.25))·dv_c·n̂_c² is added and counted: for a particle near its
+/// wall particle, −2·dv_c·n̂_c², which mirrors the normal velocity.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NoPenSums {
+    /// Σ of the velocity changes per axis.
+    pub shift: [f64; 3],
+    /// Neighbours counted per axis.
+    pub count: [u32; 3],
+}
+
+impl NoPenSums {
+    /// Adds boundary neighbour j with normal `n` (`BoundNor`), at dr = r_i − r_j, with the
+    /// relative velocity `dv` = v_i − v_motion,j.
+    #[inline]
+    pub fn add(&mut self, n: [f64; 3], dr: [f64; 3], dv: [f64; 3], dp: f64) {
+        let rr = (dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]).sqrt();
+        let norm = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if rr >= 1.25 * dp || norm == 0.0 || norm >= 1.75 * dp {
+            return;
+        }
+        let u = n.map(|v| v / norm);
+        let normal_dist = u[0] * dr[0] + u[1] * dr[1] + u[2] * dr[2];
+        if normal_dist >= 0.75 * norm {
+            return;
+        }
+        for c in 0..3 {
+            if dr[c] * u[c] < 0.75 && u[c].abs() > 0.001 * dp && dv[c] * u[c] < 0.0 {
+                let ratio = (dr[c] / u[c]).abs().max(0.25);
+                let factor = 3.0 - 4.0 * ratio;
+                self.count[c] += 1;
+                self.shift[c] -= factor * dv[c] * u[c] * u[c];
+            }
+        }
+    }
+
+    /// The velocity change per axis (the mean over the counted neighbours; 0 where none
+    /// counted, which leaves that axis to the normal update).
+    pub fn correction(&self) -> [f64; 3] {
+        [0, 1, 2].map(|c| {
+            if self.count[c] > 0 {
+                self.shift[c] / f64::from(self.count[c])
+            } else {
+                0.0
+            }
+        })
     }
 }
 
@@ -481,5 +545,36 @@ mod tests {
         one.add(1.0, 0.001, 2.0, [0.0; 3], [0.0; 3]);
         // One neighbour: A is singular, the Shepard value Σ m W / Σ V W = ρ_j remains.
         assert!((one.boundary_density(Dim::Two, [0.0; 3], 1.0) - 1000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn no_penetration_mirrors_the_normal_velocity_of_a_particle_past_the_wall() {
+        let dp = 0.01;
+        // A floor particle with its wall surface dp/2 above it.
+        let n = [0.0, 0.0, 0.5 * dp];
+        // A fluid particle 0.25 dp above the wall particle (past the surface), moving down at
+        // 0.3 m/s and along x at 0.1 m/s.
+        let mut s = NoPenSums::default();
+        s.add(n, [0.1 * dp, 0.0, 0.25 * dp], [0.1, 0.0, -0.3], dp);
+        assert_eq!(s.count, [0, 0, 1]);
+        let dv = s.correction();
+        assert_eq!(dv[0], 0.0, "no correction along the wall");
+        assert!((dv[2] - 0.6).abs() < 1e-12, "−2·dv_z: {}", dv[2]);
+        // The same particle moving away from the wall, one above the surface, one too far, and a
+        // third-layer wall particle: nothing.
+        for (n, dr, dv) in [
+            (n, [0.0, 0.0, 0.25 * dp], [0.0, 0.0, 0.3]),
+            (n, [0.0, 0.0, 0.6 * dp], [0.0, 0.0, -0.3]),
+            (n, [0.0, 0.0, 1.3 * dp], [0.0, 0.0, -0.3]),
+            (
+                [0.0, 0.0, 2.5 * dp],
+                [0.0, 0.0, 0.25 * dp],
+                [0.0, 0.0, -0.3],
+            ),
+        ] {
+            let mut s = NoPenSums::default();
+            s.add(n, dr, dv, dp);
+            assert_eq!(s.count, [0; 3], "n {n:?}, dr {dr:?}, dv {dv:?}");
+        }
     }
 }

@@ -506,13 +506,8 @@ fn mdbc_of(
             ))
         }
     };
-    if slip != SlipMode::Vel0 && prm.code("NoPenetration").unwrap_or(0) != 0 {
-        return Err(unsupported(
-            "NoPenetration",
-            "1".into(),
-            "mDBC2's no-penetration correction is not implemented; mDBC2 without it (NoPenetration=0) is",
-        ));
-    }
+    // DualSPHysics reads NoPenetration under mDBC2 only (SlipMode 2, 3).
+    let no_penetration = slip != SlipMode::Vel0 && prm.code("NoPenetration").unwrap_or(0) != 0;
     let why = "mDBC needs the boundary normals (BoundNor) in the particle file: define <normals> (GenCase) or <special><initialize><boundnormal_*> rules";
     let Some(normals) = &data.boundnor else {
         return Err(unsupported("Boundary", "2".into(), why));
@@ -523,7 +518,8 @@ fn mdbc_of(
             *slot = n.map(f64::from);
         }
     }
-    let mdbc = Mdbc::from_normals(&by_id, prm.code("MDBCCorrector").unwrap_or(0) != 0, slip);
+    let mut mdbc = Mdbc::from_normals(&by_id, prm.code("MDBCCorrector").unwrap_or(0) != 0, slip);
+    mdbc.no_penetration = no_penetration;
     if mdbc.corrected() == 0 {
         return Err(unsupported(
             "Boundary",

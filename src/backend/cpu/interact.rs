@@ -8,7 +8,7 @@
 use rayon::prelude::*;
 
 use crate::physics::kernels::Dim;
-use crate::physics::mdbc::{self, GhostSums, SlipSums, WallConsts};
+use crate::physics::mdbc::{self, GhostSums, NoPenSums, SlipSums, WallConsts};
 use crate::physics::pair::{self, KernelFn};
 use crate::physics::shifting::{ShiftSums, Shifting};
 use crate::physics::shifting_adv::{
@@ -409,6 +409,32 @@ pub fn mdbc2_pass<K: KernelFn>(
                 mass: if st.active { c.mass_bound } else { 0.0 },
                 visc_vel: st.tangent_vel,
             };
+        });
+}
+
+/// mDBC2's no-penetration pass ([`NoPenSums`]): the velocity correction of every fluid particle
+/// (0 on an axis that needs none) from its boundary neighbours within 1.25·dp, whose wall normals
+/// (`BoundNor`, sorted order) are `normals` and whose motion velocities are their velocities.
+pub fn nopen_pass<K: KernelFn>(
+    inp: &PassInput<K>,
+    normals: &[[f64; 3]],
+    dp: f64,
+    out: &mut [[f64; 3]],
+) {
+    let reach2 = (1.25 * dp) * (1.25 * dp);
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(f, o)| {
+            let pi = inp.packed[inp.nb + f];
+            let mut sums = NoPenSums::default();
+            for_ranges(inp, pi.pos, &inp.grid.bound_starts, |b, e, q| {
+                for_near(inp.near, b, e, q, reach2, |j| {
+                    let pj = &inp.packed[j];
+                    sums.add(normals[j], sub(q, pj.pos), sub(pi.vel, pj.vel), dp);
+                });
+            });
+            *o = sums.correction();
         });
 }
 

@@ -83,6 +83,9 @@ struct Rates {
     moving: Vec<bool>,
     /// τ/ρ² of the fluid particles for the SPS term (empty without it).
     tau: Vec<crate::physics::sps::Sym>,
+    /// mDBC2's no-penetration velocity corrections of the fluid particles (empty without
+    /// `NoPenetration`; 0 on an axis that needs none).
+    nopen: Vec<[f64; 3]>,
 }
 
 /// The CPU backend.
@@ -442,6 +445,20 @@ impl CpuBackend {
             self.rates.moving = moving;
             self.rates.shift = shift;
         }
+        if self.scheme.mdbc.as_ref().is_some_and(|m| m.no_penetration) {
+            // BoundNor = ghost offset / 2, in the current pose, sorted order.
+            let normals: Vec<[f64; 3]> = self.state.idp[..nb]
+                .iter()
+                .map(|&id| {
+                    let g = self.ghost_of_idp.get(id as usize).copied();
+                    g.unwrap_or([0.0; 3]).map(|v| 0.5 * v)
+                })
+                .collect();
+            let mut nopen = std::mem::take(&mut self.rates.nopen);
+            nopen.resize(self.state.nfluid(), [0.0; 3]);
+            nopen_pass(&inp, &normals, self.scheme.dp, &mut nopen);
+            self.rates.nopen = nopen;
+        }
     }
 
     /// Advanced shifting before the forces of the predictor: the shifting velocities are reset
@@ -581,6 +598,7 @@ impl CpuBackend {
         let nb = self.state.nb;
         let rho0 = self.scheme.rho0;
         let shifts = self.shifts(dt);
+        let nopen = &self.rates.nopen;
         let s = &mut self.state;
         let a = &mut self.aux;
         let fluid = &self.rates.fluid;
@@ -596,8 +614,19 @@ impl CpuBackend {
             .enumerate()
             .for_each(|(f, ((pos, vel, rho, vold, rold), r))| {
                 let (vo, ro) = if euler { (*vel, *rho) } else { (*vold, *rold) };
-                let (dx, vn, rn) = integrate::verlet_fluid(*vel, vo, ro, r.ace, r.ar, dt, dt_vel);
-                let shift = shifts.get(f).copied().unwrap_or([0.0; 3]);
+                let (mut dx, mut vn, rn) =
+                    integrate::verlet_fluid(*vel, vo, ro, r.ace, r.ar, dt, dt_vel);
+                let mut shift = shifts.get(f).copied().unwrap_or([0.0; 3]);
+                // mDBC2 no-penetration: a corrected axis moves at vⁿ + δv, unshifted.
+                if let Some(dv) = nopen.get(f) {
+                    for k in 0..3 {
+                        if dv[k] != 0.0 {
+                            vn[k] = vel[k] + dv[k];
+                            dx[k] = vn[k] * dt;
+                            shift[k] = 0.0;
+                        }
+                    }
+                }
                 *vold = *vel;
                 *rold = *rho;
                 *vel = vn;
@@ -655,6 +684,7 @@ impl CpuBackend {
         let t0 = Instant::now();
         let shifts = self.shifts(dt);
         let adv_vel = self.adv.as_ref().map(|a| &a.shift_vel[..]).unwrap_or(&[]);
+        let nopen = &self.rates.nopen;
         {
             let s = &mut self.state;
             let a = &self.aux;
@@ -663,9 +693,16 @@ impl CpuBackend {
                 let i = nb + f;
                 let shift = shifts.get(f).copied().unwrap_or([0.0; 3]);
                 let adv = adv_vel.get(f).copied().unwrap_or([0.0; 3]);
+                let dv = nopen.get(f).copied().unwrap_or([0.0; 3]);
                 for (k, sh) in shift.iter().enumerate() {
-                    let vn = a.vel[i][k] + dt * r.ace[k];
-                    s.pos[i][k] = a.pos[i][k] + half * (a.vel[i][k] + vn) + sh + adv[k] * dt;
+                    let mut vn = a.vel[i][k] + dt * r.ace[k];
+                    let mut dx = half * (a.vel[i][k] + vn);
+                    // mDBC2 no-penetration: a corrected axis moves at vⁿ + δv.
+                    if dv[k] != 0.0 {
+                        vn = a.vel[i][k] + dv[k];
+                        dx = vn * dt;
+                    }
+                    s.pos[i][k] = a.pos[i][k] + dx + sh + adv[k] * dt;
                     s.vel[i][k] = vn;
                 }
                 s.rho[i] = integrate::symplectic_density(a.rho[i], s.rho[i], r.ar, dt);
@@ -954,6 +991,7 @@ impl Backend for CpuBackend {
             + bytes(&r.shift)
             + bytes(&r.moving)
             + bytes(&r.tau)
+            + bytes(&r.nopen)
             + bytes(&self.packed)
             + bytes(&self.grid.bound_starts)
             + bytes(&self.grid.fluid_starts)

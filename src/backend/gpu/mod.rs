@@ -362,6 +362,10 @@ impl GpuBackend {
             state.nb
         );
         anyhow::ensure!(
+            !scheme.mdbc.as_ref().is_some_and(|m| m.no_penetration),
+            "mDBC2's no-penetration correction (NoPenetration=1) runs on the CPU backend only; run without -gpu, or use NoPenetration=0 on the GPU"
+        );
+        anyhow::ensure!(
             scheme.shifting_adv.is_none(),
             "advanced shifting (Shifting=4, with ShiftAdvCoef/ShiftAdvALE) runs on the CPU backend only; run without -gpu, or use Shifting 1-3 on the GPU"
         );
