@@ -547,3 +547,69 @@ fn sps_pass(
     tau[k] = one_rho * vec4<f32>(2.0 * nu_t * s0.x + sum, nu_t * s0.y, nu_t * s0.z, 2.0 * nu_t * s1.x + sum);
     tau[k + 1u] = one_rho * vec4<f32>(nu_t * s1.y, 2.0 * nu_t * s1.z + sum, 0.0, 0.0);
 }
+
+// ---- mDBC2's no-penetration correction (physics::mdbc::NoPenSums, interact::nopen_pass) ----
+
+// dp (the reach 1.25·dp and the layer test 1.75·dp).
+override NOPEN_DP: f32 = 1.0;
+
+// The ghost offset 2·BoundNor of every boundary id (the mDBC pass's).
+@group(0) @binding(13) var<storage, read> ghost: array<vec4<f32>>;
+// Per particle: the velocity correction of each axis (0: none), read by the update.
+@group(0) @binding(14) var<storage, read_write> nopen: array<vec4<f32>>;
+
+// NoPenSums of every fluid particle over its boundary neighbours within 1.25·dp, into
+// nopen[i].xyz as NoPenSums::correction.
+@compute @workgroup_size(WG)
+fn nopen_pass(
+    @builtin(local_invocation_index) lid: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = P.nb + linear_index(wid, nwg, lid);
+    if i >= P.n {
+        return;
+    }
+    let pi = posr[i];
+    let vi = velp[i].xyz;
+    let dp = NOPEN_DP;
+    let reach2 = (1.25 * dp) * (1.25 * dp);
+    var shift = vec3<f32>(0.0);
+    var count = vec3<f32>(0.0);
+    let nim = image_count(pi.xyz);
+    for (var im = 0u; im < nim; im++) {
+        let q = image(pi.xyz, im);
+        let r = around(cell_coords(q));
+        for (var x = r.lo.x; x <= r.hi.x; x++) {
+            for (var y = r.lo.y; y <= r.hi.y; y++) {
+                let b = starts[cell_key(vec3<u32>(x, y, r.lo.z))];
+                let e = starts[cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
+                for (var j = b; j < e; j++) {
+                    let dr = q - posr[j].xyz;
+                    if dot(dr, dr) >= reach2 {
+                        continue;
+                    }
+                    let n = 0.5 * ghost[idp[j]].xyz;
+                    let norm = length(n);
+                    if norm == 0.0 || norm >= 1.75 * dp {
+                        continue;
+                    }
+                    let u = n / norm;
+                    if dot(u, dr) >= 0.75 * norm {
+                        continue;
+                    }
+                    let dv = vi - velp[j].xyz;
+                    for (var c = 0u; c < 3u; c++) {
+                        if dr[c] * u[c] < 0.75 && abs(u[c]) > 0.001 * dp && dv[c] * u[c] < 0.0 {
+                            let ratio = max(abs(dr[c] / u[c]), 0.25);
+                            let factor = 3.0 - 4.0 * ratio;
+                            count[c] += 1.0;
+                            shift[c] -= factor * dv[c] * u[c] * u[c];
+                        }
+                    }
+                }
+            }
+        }
+    }
+    nopen[i] = vec4<f32>(select(vec3<f32>(0.0), shift / max(count, vec3<f32>(1.0)), count > vec3<f32>(0.0)), 0.0);
+}

@@ -21,6 +21,11 @@ struct Step {
 @group(0) @binding(7) var<storage, read_write> red: array<atomic<u32>, 8>;
 @group(0) @binding(8) var<uniform> S: Step;
 @group(0) @binding(9) var<storage, read> shift: array<vec4<f32>>;
+// mDBC2's no-penetration velocity corrections (nopen_pass of forces.wgsl; 0: none).
+@group(0) @binding(10) var<storage, read> nopen: array<vec4<f32>>;
+
+// NoPenetration=1: a corrected axis of a fluid particle moves at vⁿ + δv.
+override NOPEN: bool = false;
 
 // Particle shifting (Shifting::displacement): on, A·h, ShiftTFS, the dimension, 0.1·dp.
 override SHIFT_ON: bool = false;
@@ -137,11 +142,22 @@ fn verlet_update(
         }
         let u = verlet_fluid(vel, vo, ro, r.xyz, r.w, S.dt, S.dt_vel);
         oldv[i] = vec4<f32>(vel, pr.w);
-        let dx = u.dx + shift_of(i, vel, S.dt);
+        var dx = u.dx + shift_of(i, vel, S.dt);
+        var v = u.v;
+        if NOPEN {
+            // The corrected axis moves at vⁿ + δv, unshifted (CpuBackend::step_verlet).
+            let c = nopen[i].xyz;
+            for (var k = 0u; k < 3u; k++) {
+                if c[k] != 0.0 {
+                    v[k] = vel[k] + c[k];
+                    dx[k] = v[k] * S.dt;
+                }
+            }
+        }
         let p = pr.xyz + dx;
         posr[i] = vec4<f32>(periodic_wrap(p), u.rho);
-        velp[i] = vec4<f32>(u.v, 0.0);
-        flag(i, exclusion(p, u.v, u.rho, dx));
+        velp[i] = vec4<f32>(v, 0.0);
+        flag(i, exclusion(p, v, u.rho, dx));
     } else {
         var ro = old.w;
         if euler {
@@ -195,8 +211,19 @@ fn symplectic_correct(
     let old = oldv[i];
     let r = ace[i];
     if i >= P.nb {
-        let vn = old.xyz + dt * r.xyz;
-        let disp = half * (old.xyz + vn) + shift_of(i, velp[i].xyz, dt);
+        var vn = old.xyz + dt * r.xyz;
+        var disp = half * (old.xyz + vn) + shift_of(i, velp[i].xyz, dt);
+        if NOPEN {
+            // The corrected axis moves at vⁿ + δv (CpuBackend::step_symplectic).
+            let c = nopen[i].xyz;
+            let sh = shift_of(i, velp[i].xyz, dt);
+            for (var k = 0u; k < 3u; k++) {
+                if c[k] != 0.0 {
+                    vn[k] = old[k] + c[k];
+                    disp[k] = vn[k] * dt + sh[k];
+                }
+            }
+        }
         let p = oldp[i].xyz + disp;
         let rho = symplectic_density(old.w, pr.w, r.w, dt);
         posr[i] = vec4<f32>(periodic_wrap(p), rho);

@@ -585,6 +585,66 @@ fn gpu_matches_cpu_2d_mdbc2_no_slip_in_a_rolling_tank() {
 }
 
 #[test]
+fn gpu_matches_cpu_2d_mdbc2_no_penetration_with_a_particle_inside_the_floor() {
+    // NoPenetration=1: one fluid particle starts inside the floor, 0.1·dp above a first-layer
+    // wall particle, moving into it; both backends must turn it back alike (the correction
+    // replaces the update of the corrected axis), in a rolling tank (moving walls).
+    let params = p(&[
+        ("StepAlgorithm", "1"),
+        ("VerletSteps", "10"),
+        ("Kernel", "2"),
+        ("ViscoTreatment", "1"),
+        ("Visco", "0.02"),
+        ("DensityDT", "1"),
+    ]);
+    let motion = r#"<motion>
+      <objreal ref="0">
+        <begin mov="1" start="0" />
+        <mvrotsinu id="1" duration="10" anglesunits="degrees">
+          <freq v="4" /><ampl v="6" /><phase v="0" />
+          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
+        </mvrotsinu>
+      </objreal>
+    </motion>"#;
+    let dp = 0.01;
+    let inside = move |s: &mut ParticleState, _: Domain| {
+        let nb = s.nb;
+        let wall = (0..nb)
+            .filter(|&i| (s.pos[i][2] + dp).abs() < 0.01 * dp)
+            .min_by(|&a, &b| {
+                (s.pos[a][0] - 0.1)
+                    .abs()
+                    .total_cmp(&(s.pos[b][0] - 0.1).abs())
+            })
+            .expect("a first-layer floor particle");
+        let f = (nb..s.len())
+            .min_by(|&a, &b| {
+                let d = |i: usize| (s.pos[i][0] - s.pos[wall][0]).abs() + s.pos[i][2].abs();
+                d(a).total_cmp(&d(b))
+            })
+            .expect("a bottom-row fluid particle");
+        s.pos[f] = [s.pos[wall][0], s.pos[wall][1], -0.9 * dp];
+        s.vel[f] = [0.0, 0.0, -0.2];
+    };
+    let mdbc = tank_mdbc(false, dp, false, SlipMode::NoSlip);
+    run_pair_with(
+        "gpu2d-mdbc2-nopen",
+        false,
+        dp,
+        &params,
+        motion,
+        "",
+        &inside,
+        &move |scheme: &mut Scheme, state: &ParticleState| {
+            mdbc(scheme, state);
+            if let Some(m) = scheme.mdbc.as_mut() {
+                m.no_penetration = true;
+            }
+        },
+    );
+}
+
+#[test]
 fn gpu_matches_cpu_3d_mdbc2_free_slip_with_delta_sph_and_shifting() {
     // mDBC2 free-slip walls as the renormalised density gradient and the shifting sums see
     // them, Verlet with the corrector flag (unused by Verlet).

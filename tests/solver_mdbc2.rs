@@ -1,4 +1,4 @@
-//! mDBC2 walls (`Boundary=2`, `SlipMode` 2 and 3) on both backends, in the periodic plane
+//! mDBC2 walls (`Boundary=2`, `SlipMode` 2 and 3, `NoPenetration`) on both backends, in the periodic plane
 //! channel of `tests/common/channel.rs` (body force g_x, laminar ν), normals from each wall
 //! particle to the fluid–wall interface dp/2 beyond the first wall layer.
 //!
@@ -162,10 +162,16 @@ impl deltasph::backend::PoseSource for Still {
     }
 }
 
-/// One step of the no-slip channel (`StepAlgorithm` `step`, `NoPenetration` `nopen`) after one
-/// bottom-row fluid particle is put inside the floor, 0.1·dp above a first-layer wall particle,
-/// moving down at 0.2 m/s; returns its vertical velocity after the step.
-fn velocity_after_penetrating(tag: &str, step: &str, nopen: &str) -> f64 {
+/// One step of the no-slip channel (`StepAlgorithm` `step`, `NoPenetration` `nopen`, on the GPU
+/// backend when `gpu` holds a device) after one bottom-row fluid particle is put inside the
+/// floor, 0.1·dp above a first-layer wall particle, moving down at 0.2 m/s; returns its vertical
+/// velocity after the step.
+fn velocity_after_penetrating(
+    tag: &str,
+    step: &str,
+    nopen: &str,
+    gpu: Option<deltasph::backend::gpu::GpuContext>,
+) -> f64 {
     use deltasph::backend::Backend;
     let extra = [
         ("SlipMode", "2".into()),
@@ -188,9 +194,19 @@ fn velocity_after_penetrating(tag: &str, step: &str, nopen: &str) -> f64 {
     let id = st.idp[fluid];
     st.pos[fluid] = [st.pos[wall][0], st.pos[wall][1], -0.9 * DP];
     st.vel[fluid] = [0.0, 0.0, -0.2];
-    let mut cpu = deltasph::backend::cpu::CpuBackend::new(s.scheme, s.state, s.bodies, s.domain);
-    cpu.step(0.0, &mut Still).expect("the step runs");
-    let after = cpu.state().expect("the state");
+    let mut backend: Box<dyn Backend> = match gpu {
+        Some(ctx) => Box::new(
+            deltasph::backend::gpu::GpuBackend::with_context(
+                ctx, s.scheme, s.state, s.bodies, s.domain,
+            )
+            .expect("the GPU backend starts"),
+        ),
+        None => Box::new(deltasph::backend::cpu::CpuBackend::new(
+            s.scheme, s.state, s.bodies, s.domain,
+        )),
+    };
+    backend.step(0.0, &mut Still).expect("the step runs");
+    let after = backend.state().expect("the state");
     let k = after
         .idp
         .iter()
@@ -201,6 +217,22 @@ fn velocity_after_penetrating(tag: &str, step: &str, nopen: &str) -> f64 {
 
 #[test]
 fn no_penetration_turns_back_a_particle_that_crossed_the_wall() {
+    check_no_penetration(|| None, 1e-9);
+}
+
+#[test]
+fn no_penetration_turns_back_a_particle_that_crossed_the_wall_on_the_gpu() {
+    // The adapter policy of the GPU tests (fail under CI without one, skip only when allowed).
+    if common::gpu::gpu_context().is_none() {
+        return;
+    }
+    // f32: the mirrored velocity to a few ulp of 0.2 m/s.
+    check_no_penetration(common::gpu::gpu_context, 1e-6);
+}
+
+/// The no-penetration checks on the backend that `ctx` gives (the CPU for `None`), the Verlet
+/// mirror within `tol` [m/s].
+fn check_no_penetration(ctx: impl Fn() -> Option<deltasph::backend::gpu::GpuContext>, tol: f64) {
     // DualSPHysics' correction mirrors the normal velocity of a particle that has crossed the
     // wall surface while moving into the wall, replacing the update of that axis. Verlet: the
     // forces see vⁿ, so v_z = vⁿ_z + 2·(0.2 m/s) = +0.2 m/s exactly (none of its wall neighbours
@@ -210,10 +242,10 @@ fn no_penetration_turns_back_a_particle_that_crossed_the_wall() {
     // pressure push over one Δt ≈ 1e-4 s does not reverse 0.2 m/s), checked so that the test
     // could fail.
     for (step, name) in [("1", "Verlet"), ("2", "symplectic")] {
-        let with = velocity_after_penetrating(&format!("mdbc2-nopen-{step}"), step, "1");
-        let without = velocity_after_penetrating(&format!("mdbc2-pen-{step}"), step, "0");
+        let with = velocity_after_penetrating(&format!("mdbc2-nopen-{step}"), step, "1", ctx());
+        let without = velocity_after_penetrating(&format!("mdbc2-pen-{step}"), step, "0", ctx());
         eprintln!(
-            "{name}: v_z after one step {with:.4} m/s with NoPenetration, {without:.4} without"
+            "{name}: v_z after one step {with:.6} m/s with NoPenetration, {without:.4} without"
         );
         assert!(
             without < 0.0,
@@ -221,7 +253,7 @@ fn no_penetration_turns_back_a_particle_that_crossed_the_wall() {
         );
         if step == "1" {
             assert!(
-                (with - 0.2).abs() < 1e-9,
+                (with - 0.2).abs() < tol,
                 "{name}: the correction should mirror −0.2 m/s to +0.2 m/s, got {with}"
             );
         } else {
@@ -231,23 +263,4 @@ fn no_penetration_turns_back_a_particle_that_crossed_the_wall() {
             );
         }
     }
-}
-
-#[test]
-fn the_gpu_backend_refuses_no_penetration_by_name() {
-    let Some(ctx) = common::gpu::gpu_context() else {
-        return;
-    };
-    let extra = [("SlipMode", "2".into()), ("NoPenetration", "1".into())];
-    let s = setup_channel("mdbc2-nopen-gpu", &extra).expect("the case sets up");
-    let err = deltasph::backend::gpu::GpuBackend::with_context(
-        ctx, s.scheme, s.state, s.bodies, s.domain,
-    )
-    .err()
-    .expect("NoPenetration=1 is refused on the GPU")
-    .to_string();
-    assert!(
-        err.contains("NoPenetration=1") && err.contains("CPU backend"),
-        "the message names the key and the way out: {err}"
-    );
 }

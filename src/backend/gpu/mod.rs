@@ -128,6 +128,8 @@ struct Particles {
     wall: wgpu::Buffer,
     /// mDBC2: per boundary id, the motion acceleration (one element otherwise).
     mace: wgpu::Buffer,
+    /// mDBC2 `NoPenetration`: per particle, the velocity corrections (one element otherwise).
+    nopen: wgpu::Buffer,
     params: wgpu::Buffer,
     step: wgpu::Buffer,
     staging: wgpu::Buffer,
@@ -140,6 +142,7 @@ struct Kernels {
     gradient: Option<Kernel>,
     sps: Option<Kernel>,
     fluid: Kernel,
+    nopen: Option<Kernel>,
     shift: Option<Kernel>,
     bound: Kernel,
     reduce: Kernel,
@@ -194,7 +197,8 @@ pub fn estimate_bytes(
         + if symplectic { 16 } else { 0 }
         + if renorm { 16 } else { 0 }
         + if scheme.shifting.is_some() { 16 } else { 0 }
-        + if scheme.sps.is_some() { 32 } else { 0 };
+        + if scheme.sps.is_some() { 32 } else { 0 }
+        + if no_penetration(scheme) { 16 } else { 0 };
     let walls = scheme.mdbc.as_ref().map_or(0, |m| {
         let slots = if m.is_mdbc2() { 64 } else { 32 };
         slots * m.ghost0.len() as u64
@@ -269,6 +273,7 @@ fn scheme_constants(s: &Scheme) -> (Vec<(&'static str, f64)>, [String; 4]) {
             ("DIM3", dim3),
             ("GAMMA_INT", gamma_int),
             ("PERI", s.periodic.axes.len() as f64),
+            ("NOPEN_DP", s.dp),
             (
                 "WALLS",
                 if s.mdbc.as_ref().is_some_and(|m| m.is_mdbc2()) {
@@ -291,12 +296,18 @@ fn scheme_constants(s: &Scheme) -> (Vec<(&'static str, f64)>, [String; 4]) {
     )
 }
 
-/// The override constants of integrate.wgsl: the periodic axes (wrapped after the update) and
-/// the shifting displacement (off without shifting).
+/// The override constants of integrate.wgsl: the periodic axes (wrapped after the update), the
+/// shifting displacement (off without shifting) and mDBC2's no-penetration correction.
 fn integrate_constants(s: &Scheme) -> Vec<(&'static str, f64)> {
     let mut v = shift_constants(s);
     v.push(("PERI", s.periodic.axes.len() as f64));
+    v.push(("NOPEN", if no_penetration(s) { 1.0 } else { 0.0 }));
     v
+}
+
+/// Whether the scheme has mDBC2's no-penetration correction (`NoPenetration=1`).
+fn no_penetration(s: &Scheme) -> bool {
+    s.mdbc.as_ref().is_some_and(|m| m.no_penetration)
 }
 
 /// The shifting part of [`integrate_constants`].
@@ -360,10 +371,6 @@ impl GpuBackend {
             state.vel.len(),
             state.rho.len(),
             state.nb
-        );
-        anyhow::ensure!(
-            !scheme.mdbc.as_ref().is_some_and(|m| m.no_penetration),
-            "mDBC2's no-penetration correction (NoPenetration=1) runs on the CPU backend only; run without -gpu, or use NoPenetration=0 on the GPU"
         );
         anyhow::ensure!(
             scheme.shifting_adv.is_none(),
@@ -525,6 +532,15 @@ impl GpuBackend {
             ghost0: storage(&ctx, "mDBC initial ghost offsets", ghost_bytes),
             wall: storage(&ctx, "mDBC2 walls", wall_bytes),
             mace: storage(&ctx, "mDBC2 motion accelerations", wall_bytes),
+            nopen: storage(
+                &ctx,
+                "no-penetration corrections",
+                if no_penetration(&scheme) {
+                    16 * cap
+                } else {
+                    16
+                },
+            ),
             params: uniform(&ctx, "params", bytemuck::bytes_of(&params)),
             step: uniform(&ctx, "step", bytemuck::bytes_of(&GpuStep::zeroed())),
             staging: ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -608,6 +624,7 @@ impl GpuBackend {
             &buf.ghost0,
             &buf.wall,
             &buf.mace,
+            &buf.nopen,
         ]
         .iter()
         .map(|b| b.size())
@@ -720,6 +737,9 @@ impl GpuBackend {
             t.dispatch(enc, s, nf, md);
         }
         t.dispatch(enc, &self.k.fluid, nf, md);
+        if let Some(k) = &self.k.nopen {
+            t.dispatch(enc, k, nf, md);
+        }
         if let Some(s) = &self.k.shift {
             t.dispatch(enc, s, nf, md);
         }
@@ -1095,6 +1115,7 @@ impl Kernels {
             self.gradient.as_ref(),
             self.sps.as_ref(),
             Some(&self.fluid),
+            self.nopen.as_ref(),
             self.shift.as_ref(),
             Some(&self.bound),
             Some(&self.reduce),
@@ -1177,6 +1198,22 @@ fn build_kernels(
             (11, Write, &b.tau),
         ],
     )?;
+    let nopen = if no_penetration(scheme) {
+        Some(fk(
+            "nopen_pass",
+            format!("no_penetration[{dim}]"),
+            &[
+                (0, Uniform, &b.params),
+                (1, Read, &b.posr),
+                (2, Write, &b.velp),
+                (3, Read, &sort.starts),
+                (13, Read, &b.ghost),
+                (14, Write, &b.nopen),
+            ],
+        )?)
+    } else {
+        None
+    };
     let sps = if scheme.sps.is_some() {
         Some(fk(
             "sps_pass",
@@ -1265,6 +1302,7 @@ fn build_kernels(
                 (7, Write, &b.red),
                 (8, Uniform, &b.step),
                 (9, Read, &b.shift),
+                (10, Read, &b.nopen),
             ],
         )
     };
@@ -1319,6 +1357,7 @@ fn build_kernels(
         gradient,
         sps,
         fluid,
+        nopen,
         shift,
         bound,
         reduce,
