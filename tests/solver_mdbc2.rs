@@ -1,6 +1,6 @@
-//! mDBC2 walls (`Boundary=2`, `SlipMode` 2 and 3, `NoPenetration`) on both backends, in the periodic plane
-//! channel of `tests/common/channel.rs` (body force g_x, laminar ν), normals from each wall
-//! particle to the fluid–wall interface dp/2 beyond the first wall layer.
+//! mDBC2 walls (`Boundary=2`, `SlipMode` 2 and 3, `NoPenetration`) on both backends, in the
+//! periodic plane channel of `tests/common/channel.rs` (body force g_x, laminar ν), normals from
+//! each wall particle to the fluid–wall interface dp/2 beyond the first wall layer.
 //!
 //! - No-slip (2): the steady profile is the full Poiseuille parabola g_x/(2ν)(z − z0)(z1 − z),
 //!   zero at the interfaces to first order in dp/H. DBC walls let the same flow slip by ≈ 13%
