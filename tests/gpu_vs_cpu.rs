@@ -672,6 +672,80 @@ fn gpu_matches_cpu_3d_mdbc2_free_slip_with_delta_sph_and_shifting() {
 }
 
 #[test]
+fn gpu_matches_cpu_when_started_mid_motion_as_a_restart_does() {
+    // A restart (-partbegin) hands the backend a state whose moving walls already stand at their
+    // pose of the start time. The GPU differences each wall velocity from the pose it last
+    // applied, so it must take that first pose from the motion at the start time, not assume
+    // the initial pose (which would give the walls a velocity of metres per second).
+    let Some(ctx) = gpu_context() else {
+        return;
+    };
+    let params = p(&[
+        ("StepAlgorithm", "2"),
+        ("Kernel", "2"),
+        ("ViscoTreatment", "1"),
+        ("Visco", "0.02"),
+        ("DensityDT", "1"),
+    ]);
+    let motion = r#"<motion>
+      <objreal ref="0">
+        <begin mov="1" start="0" />
+        <mvrotsinu id="1" duration="10" anglesunits="degrees">
+          <freq v="4" /><ampl v="6" /><phase v="0" />
+          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
+        </mvrotsinu>
+      </objreal>
+    </motion>"#;
+    let dp = 0.01;
+    let dir = temp_dir("gpu2d-restart");
+    let (case, s) = processed_setup(&dir, "Tank", &tank_xml(false, dp, &params, motion, ""));
+    let new_motion = || CaseMotion::new(&case, &s.bodies).expect("motion");
+    // The first leg, on the CPU: the walls turn away from their initial pose.
+    let mut first = CpuBackend::new(
+        s.scheme.clone(),
+        s.state.clone(),
+        s.bodies.clone(),
+        s.domain,
+    );
+    let mut m = new_motion();
+    let mut t = 0.0;
+    for _ in 0..STEPS / 2 {
+        t += first.step(t, &mut m).expect("CPU step").dt;
+    }
+    let mid = first.state().expect("state");
+    // The second leg on both backends from that state and time, with the first leg's next Δt
+    // as a restart takes it (SymplecticDtPre).
+    let mut scheme = s.scheme.clone();
+    scheme.dt_ini = first.symplectic_dt_pre().expect("a symplectic run");
+    let mut cpu = CpuBackend::new(scheme.clone(), mid.clone(), s.bodies.clone(), s.domain);
+    let mut gpu = GpuBackend::with_context(ctx, scheme, mid, s.bodies.clone(), s.domain)
+        .expect("the GPU backend starts");
+    let (mut m_cpu, mut m_gpu) = (new_motion(), new_motion());
+    let (mut t_cpu, mut t_gpu) = (t, t);
+    for _ in 0..STEPS / 2 {
+        t_cpu += cpu.step(t_cpu, &mut m_cpu).expect("CPU step").dt;
+        t_gpu += gpu.step(t_gpu, &mut m_gpu).expect("GPU step").dt;
+    }
+    let (pos, rho) = differences(&cpu.state().expect("state"), &gpu.state().expect("state"));
+    eprintln!(
+        "gpu2d-restart: from t = {t:.5} s: GPU vs CPU position {:.3e} dp, density {:.3e} ρ0",
+        pos / dp,
+        rho / s.scheme.rho0
+    );
+    assert!(
+        pos <= 1e-4 * dp,
+        "GPU positions differ by {:.3e} dp",
+        pos / dp
+    );
+    assert!(
+        rho <= 1e-5 * s.scheme.rho0,
+        "GPU densities differ by {:.3e} ρ0",
+        rho / s.scheme.rho0
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn gpu_and_cpu_exclude_the_same_particles_and_go_on_alike() {
     // One fluid particle too dense (density), one outside the domain (position), in both a
     // Verlet and a symplectic run: both leave in the first step, the rest runs on.

@@ -164,6 +164,8 @@ pub struct GpuBackend {
     /// The pose last applied to each body (rows of x = R·x0 + t relative to the origin, in f64),
     /// from which the velocity pose of the next step is differenced.
     applied: Vec<[[f64; 4]; 3]>,
+    /// Whether `applied` holds the poses the particles stand at (set on the first step).
+    applied_known: bool,
     buf: Particles,
     sort: GpuSort,
     k: Kernels,
@@ -274,14 +276,7 @@ fn scheme_constants(s: &Scheme) -> (Vec<(&'static str, f64)>, [String; 4]) {
             ("GAMMA_INT", gamma_int),
             ("PERI", s.periodic.axes.len() as f64),
             ("NOPEN_DP", s.dp),
-            (
-                "WALLS",
-                if s.mdbc.as_ref().is_some_and(|m| m.is_mdbc2()) {
-                    1.0
-                } else {
-                    0.0
-                },
-            ),
+            ("WALLS", if mdbc::has_walls(s) { 1.0 } else { 0.0 }),
             (
                 "SHIFT",
                 match s.shifting.map(|x| x.mode) {
@@ -641,6 +636,7 @@ impl GpuBackend {
             n,
             nb: state.nb as u32,
             nbodies: bodies.len(),
+            applied_known: false,
             applied: vec![
                 [
                     [1.0, 0.0, 0.0, 0.0],
@@ -807,20 +803,23 @@ impl GpuBackend {
         if self.nbodies == 0 {
             return;
         }
+        if !self.applied_known {
+            // The first step (of a run or of a restart): the bodies stand at their poses at the
+            // step's start, where the run placed them.
+            for p in motion.poses(t - dt) {
+                if p.body < self.nbodies {
+                    self.applied[p.body] = self.relative_rows(&p);
+                }
+            }
+            self.applied_known = true;
+        }
         let mut poses = vec![GpuPose::zeroed(); 2 * self.nbodies];
         let f32_rows = |r: [[f64; 4]; 3]| r.map(|row| row.map(|v| v as f32));
         for p in motion.poses(t) {
             if p.body >= self.nbodies {
                 continue;
             }
-            // x = R(x0 + O) + T − O = R·x0 + (R·O + T − O).
-            let o = self.origin;
-            let mut rows = [[0f64; 4]; 3];
-            for (k, row) in rows.iter_mut().enumerate() {
-                let r = p.rotation[k];
-                let tk = r[0] * o[0] + r[1] * o[1] + r[2] * o[2] + p.translation[k] - o[k];
-                *row = [r[0], r[1], r[2], tk];
-            }
+            let rows = self.relative_rows(&p);
             let old = self.applied[p.body];
             let vrows = [0, 1, 2].map(|k| [0, 1, 2, 3].map(|c| (rows[k][c] - old[k][c]) / dt));
             self.applied[p.body] = rows;
@@ -838,6 +837,19 @@ impl GpuBackend {
         self.ctx
             .queue
             .write_buffer(&self.buf.poses, 0, bytemuck::cast_slice(&poses));
+    }
+
+    /// The rows of x = R·x0 + t for positions relative to the origin:
+    /// x = R(x0 + O) + T − O = R·x0 + (R·O + T − O).
+    fn relative_rows(&self, p: &crate::solver::state::BodyPose) -> [[f64; 4]; 3] {
+        let o = self.origin;
+        let mut rows = [[0f64; 4]; 3];
+        for (k, row) in rows.iter_mut().enumerate() {
+            let r = p.rotation[k];
+            let tk = r[0] * o[0] + r[1] * o[1] + r[2] * o[2] + p.translation[k] - o[k];
+            *row = [r[0], r[1], r[2], tk];
+        }
+        rows
     }
 
     /// Writes the accinput terms of a step starting at `time`.
