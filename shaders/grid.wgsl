@@ -21,6 +21,10 @@
 @group(0) @binding(13) var<storage, read> oldp: array<vec4<f32>>;
 @group(0) @binding(14) var<storage, read_write> tmp_oldv: array<vec4<f32>>;
 @group(0) @binding(15) var<storage, read_write> tmp_oldp: array<vec4<f32>>;
+@group(0) @binding(16) var<storage, read> adv_vel: array<vec4<f32>>;
+@group(0) @binding(17) var<storage, read> fstype: array<u32>;
+@group(0) @binding(18) var<storage, read_write> tmp_adv_vel: array<vec4<f32>>;
+@group(0) @binding(19) var<storage, read_write> tmp_fstype: array<u32>;
 
 // Histogram: the key of every particle and its rank among the particles of its key.
 @compute @workgroup_size(WG)
@@ -98,4 +102,21 @@ fn reorder_oldp(
         return;
     }
     tmp_oldp[d] = oldp[perm[d]];
+}
+
+// Reorder of advanced shifting's per-particle state: the shifting velocities and the surface
+// types (Shifting=4 only).
+@compute @workgroup_size(WG)
+fn reorder_adv(
+    @builtin(local_invocation_index) lid: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let d = linear_index(wid, nwg, lid);
+    if d >= P.n {
+        return;
+    }
+    let s = perm[d];
+    tmp_adv_vel[d] = adv_vel[s];
+    tmp_fstype[d] = fstype[s];
 }

@@ -21,6 +21,11 @@ struct Step {
 @group(0) @binding(7) var<storage, read_write> red: array<atomic<u32>, 8>;
 @group(0) @binding(8) var<uniform> S: Step;
 @group(0) @binding(9) var<storage, read> shift: array<vec4<f32>>;
+// Advanced shifting: the shifting velocity δu of every particle (xyz).
+@group(0) @binding(10) var<storage, read> adv_vel: array<vec4<f32>>;
+
+// Advanced shifting (Shifting=4): the corrector moves every fluid particle by δu·Δt.
+override ADV_SHIFT: bool = false;
 
 // Particle shifting (Shifting::displacement): on, A·h, ShiftTFS, the dimension, 0.1·dp.
 override SHIFT_ON: bool = false;
@@ -196,7 +201,10 @@ fn symplectic_correct(
     let r = ace[i];
     if i >= P.nb {
         let vn = old.xyz + dt * r.xyz;
-        let disp = half * (old.xyz + vn) + shift_of(i, velp[i].xyz, dt);
+        var disp = half * (old.xyz + vn) + shift_of(i, velp[i].xyz, dt);
+        if ADV_SHIFT {
+            disp += adv_vel[i].xyz * dt;
+        }
         let p = oldp[i].xyz + disp;
         let rho = symplectic_density(old.w, pr.w, r.w, dt);
         posr[i] = vec4<f32>(periodic_wrap(p), rho);

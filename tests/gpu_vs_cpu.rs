@@ -1,9 +1,10 @@
 //! The GPU backend against the CPU backend on the same small cases (dam-break columns in 2D and
 //! 3D tanks, one rolling tank, one driven by accinputs), 100 steps each, over the scheme
 //! variants: both kernels, both viscosities, every density diffusion, both integrators, moving
-//! boundaries, imposed accelerations, particle shifting (each mode), the SPS turbulence term,
-//! mDBC (2D in a rolling tank, 3D with the corrector, both integrators), mDBC2 (no-slip in the
-//! rolling tank, free-slip in 3D with δ-SPH and shifting).
+//! boundaries, imposed accelerations, particle shifting (each mode), advanced shifting (2D with
+//! ALE, 3D without), the SPS turbulence term, mDBC (2D in a rolling tank, 3D with the corrector,
+//! both integrators), mDBC2 (no-slip in the rolling tank, free-slip in 3D with δ-SPH and
+//! shifting).
 //!
 //! Tolerances: 1e-4·dp in position and 1e-5·ρ0 in density after 100 steps, and 1e-3 relative in
 //! Δt. The GPU computes in f32, the CPU in f64: one f32 rounding of a position relative to the
@@ -410,6 +411,42 @@ fn gpu_matches_cpu_2d_with_full_shifting_and_free_surface_detection() {
         ("ShiftTFS", "1.5"),
     ]);
     run_pair("gpu2d-shift3", false, 0.01, &params, "", "", &keep);
+}
+
+/// Advanced shifting (`Shifting=4`) with the ALE terms: the free-surface detection, the
+/// umbrella test, the pre-loop, the shifting velocity and the ALE force terms of
+/// `shaders/shifting_adv.wgsl` against `interact`'s passes, with the types and shifting
+/// velocities carried through both sorts of every step.
+#[test]
+fn gpu_matches_cpu_2d_advanced_shifting_with_ale() {
+    let params = p(&[
+        ("StepAlgorithm", "2"),
+        ("Kernel", "2"),
+        ("ViscoTreatment", "1"),
+        ("Visco", "0.02"),
+        ("DensityDT", "2"),
+        ("Shifting", "4"),
+        ("ShiftAdvCoef", "-0.01"),
+        ("ShiftAdvALE", "1"),
+    ]);
+    run_pair("gpu2d-shiftadv", false, 0.01, &params, "", "", &keep);
+}
+
+/// Advanced shifting without ALE in 3D (the cone of the umbrella test, the 3×3 moment matrix),
+/// cubic kernel.
+#[test]
+fn gpu_matches_cpu_3d_advanced_shifting_without_ale() {
+    let params = p(&[
+        ("StepAlgorithm", "2"),
+        ("Kernel", "1"),
+        ("ViscoTreatment", "1"),
+        ("Visco", "0.05"),
+        ("DensityDT", "1"),
+        ("Shifting", "4"),
+        ("ShiftAdvCoef", "-0.01"),
+        ("ShiftAdvALE", "0"),
+    ]);
+    run_pair("gpu3d-shiftadv", true, 0.02, &params, "", "", &keep);
 }
 
 #[test]

@@ -9,8 +9,10 @@
 //! - The corpus case `CaseSloshingAdvALE` (SPHERIC 10 rolling tank, mDBC, Fourtakas full,
 //!   `Shifting=4` with ALE) runs its first second at `-dp:0.008` without excluding fluid, the
 //!   fluid staying in the tank.
-//! - What is not implemented is refused by name: `ShiftAdvNCPress=1`, Verlet with `Shifting=4`,
-//!   and the GPU backend.
+//! - What is not implemented is refused by name: `ShiftAdvNCPress=1` and Verlet with
+//!   `Shifting=4`.
+//! - The GPU backend compiles the advanced shifting passes for `Shifting=4` only (the GPU runs
+//!   themselves are held against the CPU in `tests/gpu_vs_cpu.rs`).
 
 mod common;
 
@@ -242,21 +244,40 @@ fn what_advanced_shifting_does_not_implement_is_refused_by_name() {
 }
 
 #[test]
-fn the_gpu_backend_refuses_advanced_shifting_by_name() {
+fn the_gpu_backend_compiles_the_advanced_shifting_passes_only_for_shifting_4() {
     let Some(ctx) = common::gpu::gpu_context() else {
         return;
     };
     let dir = temp_dir("shiftadv-gpu");
-    let (_, s) = processed_setup(&dir, "Tank", &tank(&ADV_ALE));
-    let err = deltasph::backend::gpu::GpuBackend::with_context(
-        ctx, s.scheme, s.state, s.bodies, s.domain,
-    )
-    .err()
-    .expect("Shifting=4 is refused on the GPU")
-    .to_string();
+    let kernels = |name: &str, xml: &str, ctx| {
+        let sub = dir.join(name);
+        std::fs::create_dir_all(&sub).expect("a case directory");
+        let (_, s) = processed_setup(&sub, "Tank", xml);
+        deltasph::backend::gpu::GpuBackend::with_context(ctx, s.scheme, s.state, s.bodies, s.domain)
+            .expect("the GPU backend starts")
+            .kernels()
+    };
+    let with = kernels("with", &tank(&ADV_ALE), ctx);
+    for k in [
+        "fs_detect[",
+        "fs_umbrella[",
+        "fs_preloop[",
+        "adv_forces[predictor,ALE",
+        "adv_forces[corrector,ALE",
+        "reorder_adv",
+    ] {
+        assert!(
+            with.iter().any(|n| n.starts_with(k)),
+            "{k} is compiled for Shifting=4: {with:?}"
+        );
+    }
+    let second = common::gpu::gpu_context().expect("a second GPU context");
+    let without = kernels("without", &tank(&[]), second);
     assert!(
-        err.contains("Shifting=4") && err.contains("CPU backend"),
-        "the message names the key and the way out: {err}"
+        !without
+            .iter()
+            .any(|n| n.starts_with("fs_") || n.starts_with("adv_") || n == "reorder_adv"),
+        "a case without Shifting=4 compiles none of its passes: {without:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -27,6 +27,8 @@ pub struct SortInputs<'a> {
     pub oldv: &'a wgpu::Buffer,
     /// The symplectic predictor's start positions (`None` for Verlet).
     pub oldp: Option<&'a wgpu::Buffer>,
+    /// Advanced shifting's shifting velocities and surface types (`None` without `Shifting=4`).
+    pub adv: Option<(&'a wgpu::Buffer, &'a wgpu::Buffer)>,
 }
 
 /// One level of the prefix scan.
@@ -56,12 +58,15 @@ pub struct GpuSort {
     reorder_state: Kernel,
     reorder_aux: Kernel,
     reorder_oldp: Option<Kernel>,
+    reorder_adv: Option<Kernel>,
 }
 
-/// Bytes the sort allocates for `cap` particles and `ncells` cells.
-pub fn sort_bytes(cap: u64, ncells: u64, symplectic: bool) -> u64 {
+/// Bytes the sort allocates for `cap` particles and `ncells` cells (`adv`: with advanced
+/// shifting's state).
+pub fn sort_bytes(cap: u64, ncells: u64, symplectic: bool, adv: bool) -> u64 {
     let nkeys = 2 * ncells + 1;
-    let per_particle = 4 * 3 + 16 + 16 + 4 + 16 + if symplectic { 16 } else { 0 };
+    let per_particle =
+        4 * 3 + 16 + 16 + 4 + 16 + if symplectic { 16 } else { 0 } + if adv { 20 } else { 0 };
     let mut scan = 0;
     let mut len = nkeys;
     while len > u64::from(SCAN_BLOCK) {
@@ -90,6 +95,9 @@ impl GpuSort {
             "reorder oldp",
             if inp.oldp.is_some() { 16 * n } else { 16 },
         );
+        let adv_bytes = |b: u64| if inp.adv.is_some() { b * n } else { 16 };
+        let tmp_adv_vel = storage(ctx, "reorder shifting velocities", adv_bytes(16));
+        let tmp_fstype = storage(ctx, "reorder surface types", adv_bytes(4));
         let grid = module(ctx, "grid.wgsl", &[COMMON_WGSL, GRID_WGSL])?;
         let p = inp.params;
         let k = |entry: &str, b: &[(u32, Access, &wgpu::Buffer)]| {
@@ -150,6 +158,20 @@ impl GpuSort {
             )?),
             None => None,
         };
+        let reorder_adv = match inp.adv {
+            Some((vel, types)) => Some(k(
+                "reorder_adv",
+                &[
+                    (0, Uniform, p),
+                    (6, Write, &perm),
+                    (16, Read, vel),
+                    (17, Read, types),
+                    (18, Write, &tmp_adv_vel),
+                    (19, Write, &tmp_fstype),
+                ],
+            )?),
+            None => None,
+        };
         let levels = scan_levels(ctx, &counts, &starts, nkeys)?;
         Ok(GpuSort {
             nkeys,
@@ -158,13 +180,22 @@ impl GpuSort {
             counts,
             starts,
             perm,
-            tmp: vec![tmp_posr, tmp_velp, tmp_idp, tmp_oldv, tmp_oldp],
+            tmp: vec![
+                tmp_posr,
+                tmp_velp,
+                tmp_idp,
+                tmp_oldv,
+                tmp_oldp,
+                tmp_adv_vel,
+                tmp_fstype,
+            ],
             levels,
             cell_keys,
             scatter,
             reorder_state,
             reorder_aux,
             reorder_oldp,
+            reorder_adv,
         })
     }
 
@@ -177,6 +208,9 @@ impl GpuSort {
             self.reorder_aux.name.as_str(),
         ]);
         if let Some(k) = &self.reorder_oldp {
+            v.push(k.name.as_str());
+        }
+        if let Some(k) = &self.reorder_adv {
             v.push(k.name.as_str());
         }
         v
@@ -216,6 +250,11 @@ impl GpuSort {
         if let (Some(k), Some(oldp)) = (&self.reorder_oldp, inp.oldp) {
             timer.dispatch(enc, k, n as u32, max_dim);
             enc.copy_buffer_to_buffer(&self.tmp[4], 0, oldp, 0, 16 * n);
+        }
+        if let (Some(k), Some((vel, types))) = (&self.reorder_adv, inp.adv) {
+            timer.dispatch(enc, k, n as u32, max_dim);
+            enc.copy_buffer_to_buffer(&self.tmp[5], 0, vel, 0, 16 * n);
+            enc.copy_buffer_to_buffer(&self.tmp[6], 0, types, 0, (4 * n).next_multiple_of(4));
         }
     }
 

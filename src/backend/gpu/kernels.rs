@@ -25,6 +25,9 @@ pub const BODIES_WGSL: &str = include_str!("../../../shaders/bodies.wgsl");
 /// `shaders/mdbc.wgsl`: the mDBC ghost-node fit of the wall densities.
 pub const MDBC_WGSL: &str = include_str!("../../../shaders/mdbc.wgsl");
 
+/// `shaders/shifting_adv.wgsl`: advanced shifting (detection, umbrella test, pre-loop, ALE terms).
+pub const SHIFTING_ADV_WGSL: &str = include_str!("../../../shaders/shifting_adv.wgsl");
+
 /// `shaders/accinput.wgsl`: the accelerations of `<accinputs>`.
 pub const ACCINPUT_WGSL: &str = include_str!("../../../shaders/accinput.wgsl");
 

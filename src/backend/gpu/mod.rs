@@ -19,6 +19,7 @@ pub mod context;
 pub mod grid;
 pub mod kernels;
 mod mdbc;
+mod shifting_adv;
 pub mod timing;
 
 use std::time::{Duration, Instant};
@@ -128,6 +129,12 @@ struct Particles {
     wall: wgpu::Buffer,
     /// mDBC2: per boundary id, the motion acceleration (one element otherwise).
     mace: wgpu::Buffer,
+    /// Advanced shifting: the surface type of every particle (one element otherwise).
+    fstype: wgpu::Buffer,
+    /// Advanced shifting: the normal and type after the umbrella test (one element otherwise).
+    fsn: wgpu::Buffer,
+    /// Advanced shifting: the shifting velocity δu of every particle (one element otherwise).
+    adv_vel: wgpu::Buffer,
     params: wgpu::Buffer,
     step: wgpu::Buffer,
     staging: wgpu::Buffer,
@@ -147,6 +154,19 @@ struct Kernels {
     predict: Option<Kernel>,
     correct: Option<Kernel>,
     bodies: Option<Kernel>,
+    adv: Option<shifting_adv::AdvPasses>,
+}
+
+/// Which force evaluation of a step is recorded: advanced shifting does different work in each
+/// (the CPU backend's `Stage`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    /// The symplectic predictor: the free-surface pre-loop and the shifting velocities first.
+    Predictor,
+    /// The symplectic corrector: the provisional surface types after the forces.
+    Corrector,
+    /// A Verlet step.
+    Other,
 }
 
 /// The GPU backend.
@@ -170,6 +190,9 @@ pub struct GpuBackend {
     timer: Timer,
     verlet_step: u32,
     symplectic_dt: f64,
+    /// Advanced shifting: whether a corrector has set the provisional types (no pre-loop in the
+    /// first step).
+    adv_primed: bool,
     max_dim: u32,
     bytes: u64,
 }
@@ -194,14 +217,15 @@ pub fn estimate_bytes(
         + if symplectic { 16 } else { 0 }
         + if renorm { 16 } else { 0 }
         + if scheme.shifting.is_some() { 16 } else { 0 }
-        + if scheme.sps.is_some() { 32 } else { 0 };
+        + if scheme.sps.is_some() { 32 } else { 0 }
+        + if scheme.shifting_adv.is_some() { 36 } else { 0 };
     let walls = scheme.mdbc.as_ref().map_or(0, |m| {
         let slots = if m.is_mdbc2() { 64 } else { 32 };
         slots * m.ghost0.len() as u64
     });
     particles * per
         + walls
-        + grid::sort_bytes(particles, ncells, symplectic)
+        + grid::sort_bytes(particles, ncells, symplectic, scheme.shifting_adv.is_some())
         + body_ids * 20
         + bodies * 64
         + 512
@@ -299,8 +323,11 @@ fn integrate_constants(s: &Scheme) -> Vec<(&'static str, f64)> {
     v
 }
 
-/// The shifting part of [`integrate_constants`].
+/// The shifting part of [`integrate_constants`] (with advanced shifting, the corrector's δu·Δt).
 fn shift_constants(s: &Scheme) -> Vec<(&'static str, f64)> {
+    if s.shifting_adv.is_some() {
+        return vec![("ADV_SHIFT", 1.0)];
+    }
     match s.shifting {
         Some(sh) => vec![
             ("SHIFT_ON", 1.0),
@@ -324,6 +351,14 @@ pub fn grid_dims(domain: ([f64; 3], [f64; 3]), size: f64, dim: Dim) -> [usize; 3
             (((domain.1[k] - domain.0[k]) / size).floor() as usize + 1).max(1)
         }
     })
+}
+
+/// The advanced shifting arrays the sort permutes (`None` without `Shifting=4`).
+fn adv_of<'a>(scheme: &Scheme, b: &'a Particles) -> Option<(&'a wgpu::Buffer, &'a wgpu::Buffer)> {
+    scheme
+        .shifting_adv
+        .is_some()
+        .then_some((&b.adv_vel, &b.fstype))
 }
 
 fn vec4(v: [f64; 3], w: f64) -> [f32; 4] {
@@ -362,8 +397,8 @@ impl GpuBackend {
             state.nb
         );
         anyhow::ensure!(
-            scheme.shifting_adv.is_none(),
-            "advanced shifting (Shifting=4, with ShiftAdvCoef/ShiftAdvALE) runs on the CPU backend only; run without -gpu, or use Shifting 1-3 on the GPU"
+            scheme.shifting_adv.is_none() || scheme.integrator == Integrator::Symplectic,
+            "advanced shifting (Shifting=4) needs the symplectic integrator (StepAlgorithm=2)"
         );
         let dims = grid_dims(domain, 2.0 * scheme.h, scheme.dim);
         let ncells = dims
@@ -489,6 +524,8 @@ impl GpuBackend {
         let ghost_bytes = 16 * ghost_host.len() as u64;
         let wall_host = mdbc::initial_walls(&scheme, state.nb, c.mass_bound);
         let wall_bytes = 16 * wall_host.len() as u64;
+        let types_host = shifting_adv::initial_types(&scheme, np);
+        let adv_len = types_host.len() as u64;
         let buf = Particles {
             posr: storage(&ctx, "posr", 16 * cap),
             velp: storage(&ctx, "velp", 16 * cap),
@@ -521,6 +558,9 @@ impl GpuBackend {
             ghost0: storage(&ctx, "mDBC initial ghost offsets", ghost_bytes),
             wall: storage(&ctx, "mDBC2 walls", wall_bytes),
             mace: storage(&ctx, "mDBC2 motion accelerations", wall_bytes),
+            fstype: storage(&ctx, "surface types", 4 * adv_len),
+            fsn: storage(&ctx, "surface normals", 16 * adv_len),
+            adv_vel: storage(&ctx, "shifting velocities", 16 * adv_len),
             params: uniform(&ctx, "params", bytemuck::bytes_of(&params)),
             step: uniform(&ctx, "step", bytemuck::bytes_of(&GpuStep::zeroed())),
             staging: ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -551,6 +591,7 @@ impl GpuBackend {
         q.write_buffer(&buf.ghost, 0, bytemuck::cast_slice(&ghost_host));
         q.write_buffer(&buf.ghost0, 0, bytemuck::cast_slice(&ghost_host));
         q.write_buffer(&buf.wall, 0, bytemuck::cast_slice(&wall_host));
+        q.write_buffer(&buf.fstype, 0, bytemuck::cast_slice(&types_host));
         if nmax > 0 {
             q.write_buffer(&buf.body_of, 0, bytemuck::cast_slice(&body_of));
             q.write_buffer(&buf.pos0, 0, bytemuck::cast_slice(&pos0));
@@ -566,6 +607,7 @@ impl GpuBackend {
                 idp: &buf.idp,
                 oldv: &buf.oldv,
                 oldp: buf.oldp.as_ref(),
+                adv: adv_of(&scheme, &buf),
             },
         )?;
         let (constants, _) = scheme_constants(&scheme);
@@ -604,6 +646,9 @@ impl GpuBackend {
             &buf.ghost0,
             &buf.wall,
             &buf.mace,
+            &buf.fstype,
+            &buf.fsn,
+            &buf.adv_vel,
         ]
         .iter()
         .map(|b| b.size())
@@ -637,6 +682,7 @@ impl GpuBackend {
             timer,
             verlet_step: 0,
             symplectic_dt,
+            adv_primed: false,
             max_dim,
             bytes,
         })
@@ -693,14 +739,22 @@ impl GpuBackend {
             idp: &self.buf.idp,
             oldv: &self.buf.oldv,
             oldp: self.buf.oldp.as_ref(),
+            adv: adv_of(&self.scheme, &self.buf),
         };
         self.sort
             .record(enc, &mut self.timer, self.n, self.max_dim, &inp);
     }
 
     /// Records one force evaluation and its reduction, copied to `staging` at `slot`;
-    /// `correct_walls`: the mDBC correction first (when the scheme has mDBC).
-    fn record_forces(&mut self, enc: &mut wgpu::CommandEncoder, slot: u64, correct_walls: bool) {
+    /// `correct_walls`: the mDBC correction first (when the scheme has mDBC); `stage`: which
+    /// evaluation of the step this is (advanced shifting's passes depend on it).
+    fn record_forces(
+        &mut self,
+        enc: &mut wgpu::CommandEncoder,
+        slot: u64,
+        correct_walls: bool,
+        stage: Stage,
+    ) {
         let (n, nb, md) = (self.n, self.nb, self.max_dim);
         let nf = n - nb;
         let t = &mut self.timer;
@@ -709,6 +763,9 @@ impl GpuBackend {
             t.dispatch(enc, m, nb, md);
         }
         t.dispatch(enc, &self.k.pressure, n, md);
+        if let (Some(a), Stage::Predictor, true) = (&self.k.adv, stage, self.adv_primed) {
+            a.record_preloop(enc, t, nf, md);
+        }
         if let Some(g) = &self.k.gradient {
             t.dispatch(enc, g, nf, md);
         }
@@ -718,6 +775,9 @@ impl GpuBackend {
         t.dispatch(enc, &self.k.fluid, nf, md);
         if let Some(s) = &self.k.shift {
             t.dispatch(enc, s, nf, md);
+        }
+        if let (Some(a), true) = (&self.k.adv, stage != Stage::Other) {
+            a.record_forces(enc, t, nf, md, stage == Stage::Corrector);
         }
         if let Some(a) = &self.acc {
             a.record(enc, t, nf, md);
@@ -839,7 +899,7 @@ impl GpuBackend {
         let mut enc = self.encoder();
         enc.clear_buffer(&self.buf.red, 0, None);
         self.record_sort(&mut enc);
-        self.record_forces(&mut enc, 0, true);
+        self.record_forces(&mut enc, 0, true, Stage::Other);
         let red = self.submit_and_read(enc, "forces")?;
         let (dt, floored) = self.dt_from(&red[0], time);
         self.verlet_step += 1;
@@ -897,12 +957,12 @@ impl GpuBackend {
         let mut enc = self.encoder();
         enc.clear_buffer(&self.buf.red, 0, None);
         self.record_sort(&mut enc);
-        self.record_forces(&mut enc, 0, true);
+        self.record_forces(&mut enc, 0, true, Stage::Predictor);
         let predict = self.k.predict.as_ref().context("the predictor kernel")?;
         self.timer.dispatch(&mut enc, predict, self.n, self.max_dim);
         self.record_sort(&mut enc);
         let corrector_walls = self.scheme.mdbc.as_ref().is_some_and(|m| m.corrector);
-        self.record_forces(&mut enc, 1, corrector_walls);
+        self.record_forces(&mut enc, 1, corrector_walls, Stage::Corrector);
         let correct = self.k.correct.as_ref().context("the corrector kernel")?;
         self.timer.dispatch(&mut enc, correct, self.n, self.max_dim);
         self.record_bodies(&mut enc);
@@ -914,6 +974,7 @@ impl GpuBackend {
             RED_BYTES,
         );
         let red = self.submit_and_read(enc, "step")?;
+        self.adv_primed = self.k.adv.is_some();
         let (dt_p, floored_p) = self.dt_from(&red[0], time);
         let (dt_c, floored_c) = self.dt_from(&red[1], time);
         self.symplectic_dt = self.scheme.fixed_dt(time).unwrap_or(dt_p.min(dt_c));
@@ -934,6 +995,11 @@ impl GpuBackend {
         if let Some(oldp) = &self.buf.oldp {
             parts.push((oldp, 16 * n));
         }
+        let adv = self.k.adv.is_some();
+        if adv {
+            parts.push((&self.buf.adv_vel, 16 * n));
+            parts.push((&self.buf.fstype, 4 * n));
+        }
         let data = kernels::read_buffers(&self.ctx, &parts)?;
         let posr: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&data[0]);
         let velp: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&data[1]);
@@ -944,6 +1010,15 @@ impl GpuBackend {
             .get(5)
             .map(|d| bytemuck::pod_collect_to_vec(d))
             .unwrap_or_default();
+        // Advanced shifting runs symplectic only: its arrays follow oldp.
+        let (adv_vel, fstype): (Vec<[f32; 4]>, Vec<u32>) = if adv {
+            (
+                bytemuck::pod_collect_to_vec(&data[6]),
+                bytemuck::pod_collect_to_vec(&data[7]),
+            )
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let nb = self.nb as usize;
         let keep: Vec<bool> = (0..n as usize).map(|i| i < nb || flags[i] == 0).collect();
         let mut out = Vec::new();
@@ -982,6 +1057,14 @@ impl GpuBackend {
         write(&self.buf.idp, bytemuck::cast_slice(&ids));
         if let Some(b) = &self.buf.oldp {
             write(b, bytemuck::cast_slice(&retain(&oldp, &keep)));
+        }
+        if adv {
+            let vel = retain(&adv_vel, &keep);
+            write(&self.buf.adv_vel, bytemuck::cast_slice(&vel));
+            write(
+                &self.buf.fstype,
+                bytemuck::cast_slice(&retain(&fstype, &keep)),
+            );
         }
         self.n = ids.len() as u32;
         self.params.n = self.n;
@@ -1099,7 +1182,12 @@ impl Kernels {
             self.correct.as_ref(),
             self.bodies.as_ref(),
         ];
-        all.into_iter().flatten().map(|k| k.name.clone()).collect()
+        let adv = self.adv.iter().flat_map(|a| a.kernels());
+        all.into_iter()
+            .flatten()
+            .chain(adv)
+            .map(|k| k.name.clone())
+            .collect()
     }
 }
 
@@ -1261,6 +1349,7 @@ fn build_kernels(
                 (7, Write, &b.red),
                 (8, Uniform, &b.step),
                 (9, Read, &b.shift),
+                (10, Read, &b.adv_vel),
             ],
         )
     };
@@ -1311,6 +1400,7 @@ fn build_kernels(
     };
     Ok(Kernels {
         mdbc: mdbc::build(ctx, b, sort, scheme)?,
+        adv: shifting_adv::build(ctx, b, sort, scheme)?,
         pressure,
         gradient,
         sps,
