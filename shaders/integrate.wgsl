@@ -26,6 +26,11 @@ struct Step {
 
 // NoPenetration=1: a corrected axis of a fluid particle moves at vⁿ + δv.
 override NOPEN: bool = false;
+// Advanced shifting: the shifting velocity δu of every particle (xyz).
+@group(0) @binding(11) var<storage, read> adv_vel: array<vec4<f32>>;
+
+// Advanced shifting (Shifting=4): the corrector moves every fluid particle by δu·Δt.
+override ADV_SHIFT: bool = false;
 
 // Particle shifting (Shifting::displacement): on, A·h, ShiftTFS, the dimension, 0.1·dp.
 override SHIFT_ON: bool = false;
@@ -223,6 +228,9 @@ fn symplectic_correct(
                     disp[k] = vn[k] * dt + sh[k];
                 }
             }
+        }
+        if ADV_SHIFT {
+            disp += adv_vel[i].xyz * dt;
         }
         let p = oldp[i].xyz + disp;
         let rho = symplectic_density(old.w, pr.w, r.w, dt);
