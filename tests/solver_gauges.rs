@@ -2,8 +2,9 @@
 //! settling 2D hydrostatic tank (inner 0.3 m × 0.2 m of water, dp = 0.01, δ-SPH, DBC,
 //! symplectic, 0.5 s): the SWL gauge finds the water surface within dp, the velocity gauge stays
 //! near rest, MaxZ finds the top particle row, the force gauge on the tank carries the water's
-//! weight, the probes follow ρ0·g·(H − z) and write one row per N steps, and each CSV header is
-//! DualSPHysics' string.
+//! weight, the probes follow ρ0·g·(H − z) and write one row per N steps, each CSV header is
+//! DualSPHysics' string, and `savevtkpart` writes `gaugesvtks/Gauges…_<name>_XXXX.vtk` at every
+//! PART with the CSV's last measurement (and `CfgGauge_InitPoints.vtk` at the start).
 mod common;
 
 use std::path::{Path, PathBuf};
@@ -29,20 +30,24 @@ const GAUGES: &str = r#"      <gauges>
           <output value="true" />
           <computedt value="0.01" />
           <outputdt value="0" />
+          <savevtkpart value="true" />
         </default>
         <velocity name="Vmid"><point x="0.15" y="0" z="0.1" /></velocity>
         <velocity name="Vwindow">
+          <savevtkpart value="false" />
           <computedt value="0.02" />
           <computetime start="0.1" end="0.2" />
           <point x="0.15" y="0" z="0.1" />
         </velocity>
         <velocity name="Vsteps">
+          <savevtkpart value="false" />
           <computedt value="0" />
           <outputdt value="0.05" />
           <point x="0.15" y="0" z="0.1" />
         </velocity>
         <velocity name="Quiet">
           <output value="false" />
+          <savevtkpart value="false" />
           <point x="0.15" y="0" z="0.1" />
         </velocity>
         <swl name="Smid">
@@ -412,4 +417,191 @@ fn a_force_gauge_on_a_missing_mkbound_is_an_error_naming_the_gauge() {
     );
     assert!(!out.join("Run.out").exists(), "no run was started");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `a` and `b` agree to the CSV's 6 significant digits (`%g`) and the VTK's f32.
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-5 * a.abs().max(b.abs()) + 1e-9
+}
+
+#[test]
+fn savevtkpart_writes_one_vtk_per_part_with_the_csv_values() {
+    use deltasph::io::vtk::{read_points_file, FieldData};
+    let out = run();
+    let ps = parts(out);
+    assert!(ps.len() >= 10, "{} PARTs", ps.len());
+    // Exactly the gauges with savevtkpart (from <default>) at every PART; none of those set false.
+    let dir = out.join("gaugesvtks");
+    let mut found: Vec<String> = std::fs::read_dir(&dir)
+        .expect("gaugesvtks/")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    found.sort();
+    let gauges = [
+        ("Force", "Tank"),
+        ("MaxZ", "Zmid"),
+        ("SWL", "Smid"),
+        ("Vel", "Vmid"),
+    ];
+    let mut expected: Vec<String> = gauges
+        .iter()
+        .flat_map(|(ty, name)| {
+            ps.iter()
+                .map(move |p| format!("Gauges{ty}_{name}_{:04}.vtk", p.stats.cpart))
+        })
+        .collect();
+    expected.sort();
+    assert_eq!(found, expected);
+    // The force gauge's point: the centre of the tank's particles' bounding box at the start.
+    let part0 = &ps[0].data;
+    let nb = part0.nfixed as usize;
+    let mut center = [0.0; 3];
+    for (c, v) in center.iter_mut().enumerate() {
+        let (lo, hi) = part0.pos[..nb]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                (l.min(p[c]), h.max(p[c]))
+            });
+        *v = (lo + hi) / 2.0;
+    }
+    let csv = |ty: &str, name: &str| rows(&out.join(format!("Gauges{ty}_{name}.csv")), 1);
+    let (vel, swl, maxz, force) = (
+        csv("Vel", "Vmid"),
+        csv("SWL", "Smid"),
+        csv("MaxZ", "Zmid"),
+        csv("Force", "Tank"),
+    );
+    // The last CSV row at or before the PART's time is the measurement its VTK holds.
+    let at = |r: &[Vec<f64>], t: f64| -> Vec<f64> {
+        r.iter()
+            .filter(|row| row[0] <= t + 1e-6)
+            .last()
+            .unwrap_or_else(|| panic!("no row by t={t}"))
+            .clone()
+    };
+    let f3 = |d: &FieldData| match d {
+        FieldData::Float3(v) => v[0].map(f64::from),
+        other => panic!("not float3: {other:?}"),
+    };
+    let names = |c: &deltasph::io::vtk::PointCloud| -> Vec<String> {
+        c.fields.iter().map(|f| f.name.clone()).collect()
+    };
+    for p in &ps {
+        let (cpart, t) = (p.stats.cpart, p.stats.timestep);
+        let read = |ty: &str, name: &str| {
+            let c = read_points_file(dir.join(format!("Gauges{ty}_{name}_{cpart:04}.vtk")))
+                .expect("a gauge VTK");
+            assert_eq!(c.points.len(), 1, "{ty} {name} PART {cpart}: one point");
+            c
+        };
+        let pt = |c: &deltasph::io::vtk::PointCloud| c.points[0].map(f64::from);
+        let what = format!("PART {cpart} (t={t})");
+        // Vel: the configured point with the velocity of the row.
+        let c = read("Vel", "Vmid");
+        assert_eq!(names(&c), ["Vel"]);
+        let row = at(&vel, t);
+        let (v, q) = (f3(&c.fields[0].data), pt(&c));
+        for k in 0..3 {
+            assert!(close(q[k], [0.15, 0.0, 0.1][k]), "{what}: Vel point {q:?}");
+            assert!(close(v[k], row[1 + k]), "{what}: Vel {v:?} vs CSV {row:?}");
+        }
+        // SWL: the surface point, no arrays.
+        let c = read("SWL", "Smid");
+        assert!(c.fields.is_empty());
+        let row = at(&swl, t);
+        let q = pt(&c);
+        assert!(
+            (0..3).all(|k| close(q[k], row[1 + k])),
+            "{what}: SWL {q:?} vs {row:?}"
+        );
+        // MaxZ: (point0.x, point0.y, zmax) and Height = zmax − point0.z.
+        let c = read("MaxZ", "Zmid");
+        assert_eq!(names(&c), ["Height"]);
+        let row = at(&maxz, t);
+        let q = pt(&c);
+        assert!(
+            close(q[0], 0.15) && q[1].abs() < 1e-9 && close(q[2], row[1]),
+            "{what}: {q:?}"
+        );
+        let FieldData::Float(hgt) = &c.fields[0].data else {
+            panic!("Height is not float")
+        };
+        assert!(
+            (f64::from(hgt[0]) - (row[1] - row[4])).abs() < 1e-6,
+            "{what}: Height {hgt:?}"
+        );
+        // Force: the mkbound centre with the force of the row.
+        let c = read("Force", "Tank");
+        assert_eq!(names(&c), ["Force"]);
+        let row = at(&force, t);
+        let (f, q) = (f3(&c.fields[0].data), pt(&c));
+        for k in 0..3 {
+            assert!(
+                (q[k] - center[k]).abs() < 1e-6,
+                "{what}: Force point {q:?} vs {center:?}"
+            );
+            assert!(
+                (f[k] - row[2 + k]).abs() <= 1e-5 * row[1].abs() + 1e-9,
+                "{what}: Force {f:?} vs CSV {row:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_initial_gauge_points_vtk_lists_every_gauge() {
+    use deltasph::io::vtk::{read_points_file, FieldData};
+    let out = run();
+    let c = read_points_file(out.join("CfgGauge_InitPoints.vtk")).expect("CfgGauge_InitPoints.vtk");
+    let names: Vec<&str> = c.fields.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["Idx", "Type", "Out"]);
+    let (FieldData::Uint(idx), FieldData::Uint(ty), FieldData::Uchar(outside)) =
+        (&c.fields[0].data, &c.fields[1].data, &c.fields[2].data)
+    else {
+        panic!("Idx/Type must be unsigned_int and Out unsigned_char")
+    };
+    let part0 = &parts(out)[0].data;
+    // SWL: 0.3 m at 0.5·dp → 60 steps, 61 points; MaxZ: 0.35 m at half a cell (h).
+    let h = part0.h;
+    let mut nz = (0.35 / h).floor() as usize;
+    if 0.35 - h * nz as f64 >= 0.1 * h {
+        nz += 1;
+    }
+    // Gauges in case order: 4 velocity, Smid, Zmid, Tank.
+    let counts = [1, 1, 1, 1, 61, nz.max(1) + 1, 1];
+    let types = [0, 0, 0, 0, 1, 2, 4];
+    let want_idx: Vec<u32> = (0..7u32)
+        .flat_map(|g| std::iter::repeat_n(g, counts[g as usize]))
+        .collect();
+    let want_ty: Vec<u32> = (0..7)
+        .flat_map(|g| std::iter::repeat_n(types[g], counts[g]))
+        .collect();
+    assert_eq!(idx, &want_idx);
+    assert_eq!(ty, &want_ty);
+    let p = |i: usize| c.points[i].map(f64::from);
+    assert!(close(p(0)[2], 0.1) && close(p(0)[0], 0.15));
+    // SWL's check points run from point0 to point2.
+    assert!(
+        close(p(4)[2], 0.05) && close(p(64)[2], 0.35),
+        "{:?} {:?}",
+        p(4),
+        p(64)
+    );
+    // MaxZ's from point0 to point0 + height.
+    let (z0, z1) = (65, 65 + nz.max(1));
+    assert!(
+        p(z0)[2].abs() < 1e-9 && close(p(z1)[2], 0.35),
+        "{:?} {:?}",
+        p(z0),
+        p(z1)
+    );
+    // Out: 1 exactly for the points outside the domain (y not checked in 2D).
+    assert!(part0.data2d);
+    for (i, &o) in outside.iter().enumerate() {
+        let q = p(i);
+        let inside = [0, 2]
+            .iter()
+            .all(|&k| q[k] >= part0.map_posmin[k] && q[k] < part0.map_posmax[k]);
+        assert_eq!(o, u8::from(!inside), "point {i} {q:?}");
+    }
 }

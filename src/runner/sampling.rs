@@ -2,7 +2,8 @@
 //! the high-rate probes ([`super::probes`]). After each step it asks them whether they are due
 //! and, only then, reads the state from the backend once and turns it into the
 //! [`crate::post::dataset::Frame`] the post-processing math works on. The initial state is
-//! sampled at PART 0; the CSVs are appended to at every PART and at the end.
+//! sampled at PART 0; the CSVs are appended to at every PART and at the end, and the gauge VTK
+//! files written at every PART.
 
 use crate::backend::Backend;
 use crate::post::dataset::DataSet;
@@ -49,11 +50,27 @@ impl Sampling {
         Ok(())
     }
 
-    /// The initial state, at t = 0.
+    /// The initial state, at t = 0: starts the gauges (`CfgGauge_InitPoints.vtk`) and samples
+    /// what is due.
     pub fn initial(&mut self, state: &ParticleState) -> anyhow::Result<()> {
+        if let Some(g) = self.gauges.as_mut() {
+            let frame = self.ds.frame_of(state, 0, 0.0)?;
+            g.start(&self.ds, &frame)?;
+        }
         let due = self.due(0.0);
         if due.0 || due.1 {
             self.sample(state, 0.0, due)?;
+        }
+        Ok(())
+    }
+
+    /// At PART `cpart`: appends what was sampled to the CSVs and writes the gauge VTK files.
+    pub fn part(&mut self, cpart: u32) -> anyhow::Result<()> {
+        if let Some(g) = self.gauges.as_mut() {
+            g.save_part(cpart)?;
+        }
+        if let Some(p) = self.probes.as_mut() {
+            p.flush()?;
         }
         Ok(())
     }
@@ -69,7 +86,7 @@ impl Sampling {
         Ok(())
     }
 
-    /// Appends what was sampled to the CSVs (at every PART and at the end).
+    /// Appends what was sampled to the CSVs (at the end).
     pub fn flush(&mut self) -> anyhow::Result<()> {
         if let Some(g) = self.gauges.as_mut() {
             g.flush()?;

@@ -125,7 +125,7 @@ impl RunSink for FileSink {
             if self.start_time.is_none() {
                 s.initial(e.state)?;
             }
-            s.flush()?;
+            s.part(e.cpart)?;
         }
         let st = e.state.sorted_by_id();
         let t0 = *self.start_time.get_or_insert(e.time);

@@ -3,15 +3,19 @@
 //! `computetime` (default the whole run), including t = 0, and a measurement is recorded in its
 //! CSV when `output` is on (DualSPHysics' default is off) at `outputdt` (default `TimeOut`;
 //! 0 = every measurement) within `outputtime`. Rows are appended to
-//! `Gauges{Vel|SWL|MaxZ|Force}_<name>.csv` at every PART.
+//! `Gauges{Vel|SWL|MaxZ|Force}_<name>.csv` at every PART. `CfgGauge_InitPoints.vtk` is written
+//! at the start and, for a gauge with `savevtkpart`, its last measurement in
+//! `gaugesvtks/Gauges…_<name>_XXXX.vtk` at every PART XXXX ([`vtk`]).
 //!
 //! - [`measure`] — what each gauge computes.
 //! - [`row`] — the file names, headers and rows.
+//! - [`vtk`] — the gauge VTK files.
 
 pub mod measure;
 pub mod row;
+pub mod vtk;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::case::sections::{Gauge, GaugeConfig, GaugeKind, Gauges, Scaled};
 use crate::io::partfiles::{BlockKind, RunHeader};
@@ -21,7 +25,7 @@ use crate::post::select::MkSet;
 
 use super::csv_file::CsvFile;
 use super::schedule::Timing;
-use measure::{Field, Measure};
+use measure::{Field, Measure, Reading};
 
 /// What the run's timing gives the gauges' defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,12 +44,24 @@ struct Item {
     /// `None` when `output` is off.
     output: Option<Timing>,
     csv: CsvFile,
+    name: String,
+    /// `savevtkpart`.
+    vtk: bool,
+    /// A force gauge's mkbound centre at the start (set by [`GaugeSet::start`]).
+    center: [f64; 3],
+    /// The last measurement, written to the PART's VTK.
+    last: Option<Reading>,
 }
 
-/// The gauges of a run and their CSVs.
+/// The gauges of a run, their CSVs and VTK files.
 #[derive(Debug)]
 pub struct GaugeSet {
     items: Vec<Item>,
+    out_dir: PathBuf,
+    /// The cell size DualSPHysics spaces MaxZ's definition points by: the kernel size 2h.
+    cell: f64,
+    /// The domain the initial points are checked against.
+    domain: vtk::Domain,
 }
 
 impl GaugeSet {
@@ -76,11 +92,6 @@ impl GaugeSet {
             names.push(&g.name);
             let c = merge(&gauges.default, &g.config);
             let measure = resolve(g, head).map_err(|m| anyhow::anyhow!("{what}: {m}"))?;
-            if c.savevtkpart == Some(true) {
-                warnings.push(format!(
-                    "{what}: <savevtkpart> is not written (no gauge VTK files); the CSV is"
-                ));
-            }
             let output_on = c.output.unwrap_or(false);
             if !output_on {
                 warnings.push(format!(
@@ -92,6 +103,13 @@ impl GaugeSet {
                 (s.unwrap_or(0.0), e.unwrap_or(times.time_max))
             };
             let (cs, ce) = window(c.computetime);
+            if c.savevtkpart == Some(true) && cs > 0.0 {
+                warnings.push(format!(
+                    "{what}: <savevtkpart>: no gauge VTK file is written for the PARTs before its \
+                     first measurement (computetime start {cs} s); DualSPHysics writes one with \
+                     zeroed results"
+                ));
+            }
             let (os, oe) = window(c.outputtime);
             let computedt = c.computedt.unwrap_or(times.time_out);
             let outputdt = c.outputdt.unwrap_or(times.time_out);
@@ -108,9 +126,68 @@ impl GaugeSet {
                 output: output_on.then(|| Timing::new(outputdt, os, oe)),
                 measure,
                 csv,
+                name: g.name.clone(),
+                vtk: c.savevtkpart.unwrap_or(false),
+                center: [0.0; 3],
+                last: None,
             });
         }
-        Ok((GaugeSet { items }, warnings))
+        let set = GaugeSet {
+            items,
+            out_dir: out_dir.to_path_buf(),
+            cell: 2.0 * head.h,
+            domain: vtk::Domain {
+                min: head.map_posmin,
+                max: head.map_posmax,
+                planar: head.data2d,
+            },
+        };
+        Ok((set, warnings))
+    }
+
+    /// At the start, with the first state `frame`: takes the force gauges' mkbound centres (the
+    /// middle of their particles' bounding box) and writes `CfgGauge_InitPoints.vtk`.
+    pub fn start(&mut self, ds: &DataSet, frame: &Frame) -> anyhow::Result<()> {
+        for item in &mut self.items {
+            if let Measure::Force { options } = &item.measure {
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for (p, &b) in frame.pos.iter().zip(&frame.block) {
+                    if options.mks.contains(ds.block(b).mk) {
+                        for c in 0..3 {
+                            lo[c] = lo[c].min(p[c]);
+                            hi[c] = hi[c].max(p[c]);
+                        }
+                    }
+                }
+                if lo[0] <= hi[0] {
+                    item.center = [0, 1, 2].map(|c| (lo[c] + hi[c]) / 2.0);
+                }
+            }
+        }
+        let gauges: Vec<vtk::InitGauge> = self
+            .items
+            .iter()
+            .map(|i| vtk::InitGauge {
+                measure: &i.measure,
+                center: i.center,
+            })
+            .collect();
+        let cloud = vtk::init_points(&gauges, self.cell, self.domain);
+        vtk::write(&self.out_dir.join(vtk::INIT_POINTS), &cloud)
+    }
+
+    /// At PART `cpart`: appends the recorded rows to the CSVs and writes the VTK file of each
+    /// gauge with `savevtkpart` that has measured something.
+    pub fn save_part(&mut self, cpart: u32) -> anyhow::Result<()> {
+        self.flush()?;
+        let dir = self.out_dir.join(vtk::DIR);
+        for item in self.items.iter().filter(|i| i.vtk) {
+            if let Some(r) = &item.last {
+                let path = dir.join(vtk::file_name(&item.measure, &item.name, cpart));
+                vtk::write(&path, &vtk::reading_cloud(r, item.center))?;
+            }
+        }
+        Ok(())
     }
 
     /// Whether some gauge is to be measured at time `t`.
@@ -128,6 +205,7 @@ impl GaugeSet {
         for item in self.items.iter_mut().filter(|i| i.compute.due(t)) {
             item.compute.taken(t);
             let reading = field.measure(&item.measure)?;
+            item.last = Some(reading);
             if let Some(out) = item.output.as_mut().filter(|o| o.due(t)) {
                 out.taken(t);
                 item.csv.push(&row::row(t, &reading));
