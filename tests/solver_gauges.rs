@@ -474,8 +474,7 @@ fn savevtkpart_writes_one_vtk_per_part_with_the_csv_values() {
     // The last CSV row at or before the PART's time is the measurement its VTK holds.
     let at = |r: &[Vec<f64>], t: f64| -> Vec<f64> {
         r.iter()
-            .filter(|row| row[0] <= t + 1e-6)
-            .last()
+            .rfind(|row| row[0] <= t + 1e-6)
             .unwrap_or_else(|| panic!("no row by t={t}"))
             .clone()
     };
