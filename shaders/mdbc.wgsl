@@ -44,9 +44,10 @@ fn kernel_w_fac(rr2: f32) -> vec2<f32> {
     return wendland_w_fac(k, rr2);
 }
 
-// GhostSums::boundary_density by Cramer's rule (the solution x of A x = rhs, x = (ρ_g, −∇ρ_g));
-// the 2D system is the x–z one: rows and columns (1, x, z).
-fn boundary_density(a: mat4x4<f32>, rhs: vec4<f32>, dpos: vec3<f32>) -> f32 {
+// GhostSums::boundary_density − ρ0 by Cramer's rule (the solution x of A x = rhs, x = (ρ_g − ρ0,
+// −∇ρ_g) with the right-hand side about ρ0 of GhostNodeSums); the 2D system is the x–z one: rows
+// and columns (1, x, z).
+fn boundary_excess(a: mat4x4<f32>, rhs: vec4<f32>, dpos: vec3<f32>) -> f32 {
     // a[c][r]: column c (1, dx, dy, dz), row r (W, ∂x W, ∂y W, ∂z W).
     if DIM3 {
         let det = determinant(a);
@@ -80,27 +81,13 @@ fn boundary_density(a: mat4x4<f32>, rhs: vec4<f32>, dpos: vec3<f32>) -> f32 {
     if a[0].x > 0.0 {
         return rhs.x / a[0].x;
     }
-    return P.rho0;
+    return 0.0;
 }
 
-@compute @workgroup_size(WG)
-fn mdbc_pass(
-    @builtin(local_invocation_index) lid: u32,
-    @builtin(workgroup_id) wid: vec3<u32>,
-    @builtin(num_workgroups) nwg: vec3<u32>,
-) {
-    let i = linear_index(wid, nwg, lid);
-    if i >= P.nb {
-        return;
-    }
-    let off = ghost[idp[i]].xyz;
-    if all(off == vec3<f32>(0.0)) {
-        return;
-    }
-    let pb = posr[i];
-    let g = periodic_wrap(pb.xyz + off);
-    var a = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    var rhs = vec4<f32>(0.0);
+// The sums over the fluid neighbours of the ghost node g (for_ghost_fluid with GhostSums::add
+// and SlipSums::add).
+fn ghost_sums(g: vec3<f32>) -> GhostNodeSums {
+    var s = GhostNodeSums(mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0)), vec4<f32>(0.0), vec3<f32>(0.0), 0.0);
     let nim = image_count(g);
     for (var im = 0u; im < nim; im++) {
         let q = image(g, im);
@@ -119,23 +106,44 @@ fn mdbc_pass(
                     let wf = kernel_w_fac(rr2);
                     let row = vec4<f32>(wf.x, wf.y * dr);
                     let vol = P.mass_fluid / pj.w;
-                    rhs += P.mass_fluid * row;
-                    a[0] += row * vol;
-                    a[1] += row * (dr.x * vol);
-                    a[2] += row * (dr.y * vol);
-                    a[3] += row * (dr.z * vol);
+                    s.rhs += (vol * (pj.w - P.rho0)) * row;
+                    s.a[0] += row * vol;
+                    s.a[1] += row * (dr.x * vol);
+                    s.a[2] += row * (dr.y * vol);
+                    s.a[3] += row * (dr.z * vol);
+                    s.vel += (vol * wf.x) * velp[j].xyz;
+                    s.submerged -= vol * wf.y * rr2;
                 }
             }
         }
     }
-    posr[i].w = boundary_density(a, rhs, -off);
+    return s;
 }
 
-// The sums of mdbc2_pass at one ghost node: GhostSums (a[c][r], rhs) and SlipSums (vel,
+@compute @workgroup_size(WG)
+fn mdbc_pass(
+    @builtin(local_invocation_index) lid: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let i = linear_index(wid, nwg, lid);
+    if i >= P.nb {
+        return;
+    }
+    let off = ghost[idp[i]].xyz;
+    if all(off == vec3<f32>(0.0)) {
+        return;
+    }
+    let g = periodic_wrap(posr[i].xyz + off);
+    let sums = ghost_sums(g);
+    posr[i].w = P.rho0 + boundary_excess(sums.a, sums.rhs, -off);
+}
+
+// The sums at one ghost node: GhostSums (a[c][r], rhs) and, for mDBC2, SlipSums (vel,
 // submerged). In f32 the right-hand side is taken about ρ0, Σ V (ρ_j − ρ0) (W, ∇W) =
 // rhs − ρ0·A·e0, so the fit gives ρ_g − ρ0 (and the same gradient) with a rounding relative to
 // the density's departure from ρ0 instead of to ρ0 itself.
-struct Mdbc2Sums {
+struct GhostNodeSums {
     a: mat4x4<f32>,
     rhs: vec4<f32>,
     vel: vec3<f32>,
@@ -166,7 +174,7 @@ fn norm_inf(m: ptr<function, array<vec4<f32>, 4>>, n: u32) -> f32 {
 // GhostSums::ghost_density − ρ0: the first-order density at the node when the used block of A
 // is invertible (mdbc::invert, Gauss–Jordan with partial pivoting) and well conditioned; the
 // Shepard value `shepard` (also − ρ0) otherwise.
-fn ghost_density(s: Mdbc2Sums, shepard: f32) -> f32 {
+fn ghost_density(s: GhostNodeSums, shepard: f32) -> f32 {
     let n = select(3u, 4u, DIM3);
     var m: array<vec4<f32>, 4>;
     var inv: array<vec4<f32>, 4>;
@@ -241,37 +249,7 @@ fn mdbc2_pass(
         wall[id] = vec4<f32>(motion_vel, P.mass_bound);
         return;
     }
-    let g = periodic_wrap(posr[i].xyz + off);
-    var s = Mdbc2Sums(mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0)), vec4<f32>(0.0), vec3<f32>(0.0), 0.0);
-    let nim = image_count(g);
-    for (var im = 0u; im < nim; im++) {
-        let q = image(g, im);
-        let r = around(cell_coords(q));
-        for (var x = r.lo.x; x <= r.hi.x; x++) {
-            for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[P.ncells + cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[P.ncells + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
-                    let pj = posr[j];
-                    let dr = q - pj.xyz;
-                    let rr2 = dot(dr, dr);
-                    if rr2 > P.support2 {
-                        continue;
-                    }
-                    let wf = kernel_w_fac(rr2);
-                    let row = vec4<f32>(wf.x, wf.y * dr);
-                    let vol = P.mass_fluid / pj.w;
-                    s.rhs += (vol * (pj.w - P.rho0)) * row;
-                    s.a[0] += row * vol;
-                    s.a[1] += row * (dr.x * vol);
-                    s.a[2] += row * (dr.y * vol);
-                    s.a[3] += row * (dr.z * vol);
-                    s.vel += (vol * wf.x) * velp[j].xyz;
-                    s.submerged -= vol * wf.y * rr2;
-                }
-            }
-        }
-    }
+    let s = ghost_sums(periodic_wrap(posr[i].xyz + off));
     // mdbc::wall_state.
     let len = length(off);
     let nrm = off / len;

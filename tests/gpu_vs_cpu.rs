@@ -290,6 +290,17 @@ fn tank_mdbc(
     }
 }
 
+/// The tank rolling ±6° at 4 Hz about the axis x = 0.2 m, z = 0 (a `<motion>` block).
+const ROLLING: &str = r#"<motion>
+      <objreal ref="0">
+        <begin mov="1" start="0" />
+        <mvrotsinu id="1" duration="10" anglesunits="degrees">
+          <freq v="4" /><ampl v="6" /><phase v="0" />
+          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
+        </mvrotsinu>
+      </objreal>
+    </motion>"#;
+
 /// Leaves the generated state as it is.
 fn keep(_: &mut ParticleState, _: Domain) {}
 
@@ -335,15 +346,7 @@ fn gpu_matches_cpu_2d_fourtakas_full_and_a_rolling_tank() {
         ("Visco", "0.02"),
         ("DensityDT", "3"),
     ]);
-    let motion = r#"<motion>
-      <objreal ref="0">
-        <begin mov="1" start="0" />
-        <mvrotsinu id="1" duration="10" anglesunits="degrees">
-          <freq v="4" /><ampl v="6" /><phase v="0" />
-          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
-        </mvrotsinu>
-      </objreal>
-    </motion>"#;
+    let motion = ROLLING;
     run_pair("gpu2d-wff-roll", false, 0.01, &params, motion, "", &keep);
 }
 
@@ -459,15 +462,7 @@ fn gpu_matches_cpu_2d_rolling_tank_with_nofixed_shifting() {
         ("DensityDT", "1"),
         ("Shifting", "2"),
     ]);
-    let motion = r#"<motion>
-      <objreal ref="0">
-        <begin mov="1" start="0" />
-        <mvrotsinu id="1" duration="10" anglesunits="degrees">
-          <freq v="4" /><ampl v="6" /><phase v="0" />
-          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
-        </mvrotsinu>
-      </objreal>
-    </motion>"#;
+    let motion = ROLLING;
     run_pair("gpu2d-shift2-roll", false, 0.01, &params, motion, "", &keep);
 }
 
@@ -520,15 +515,7 @@ fn gpu_matches_cpu_2d_mdbc_molteni_in_a_rolling_tank() {
         ("Visco", "0.02"),
         ("DensityDT", "1"),
     ]);
-    let motion = r#"<motion>
-      <objreal ref="0">
-        <begin mov="1" start="0" />
-        <mvrotsinu id="1" duration="10" anglesunits="degrees">
-          <freq v="4" /><ampl v="6" /><phase v="0" />
-          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
-        </mvrotsinu>
-      </objreal>
-    </motion>"#;
+    let motion = ROLLING;
     let dp = 0.01;
     run_pair_with(
         "gpu2d-mdbc-roll",
@@ -599,15 +586,7 @@ fn gpu_matches_cpu_2d_mdbc2_no_slip_in_a_rolling_tank() {
         ("Visco", "1e-6"),
         ("DensityDT", "3"),
     ]);
-    let motion = r#"<motion>
-      <objreal ref="0">
-        <begin mov="1" start="0" />
-        <mvrotsinu id="1" duration="10" anglesunits="degrees">
-          <freq v="4" /><ampl v="6" /><phase v="0" />
-          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
-        </mvrotsinu>
-      </objreal>
-    </motion>"#;
+    let motion = ROLLING;
     let dp = 0.01;
     run_pair_with(
         "gpu2d-mdbc2-roll",
@@ -634,15 +613,7 @@ fn gpu_matches_cpu_2d_mdbc2_no_penetration_with_a_particle_inside_the_floor() {
         ("Visco", "0.02"),
         ("DensityDT", "1"),
     ]);
-    let motion = r#"<motion>
-      <objreal ref="0">
-        <begin mov="1" start="0" />
-        <mvrotsinu id="1" duration="10" anglesunits="degrees">
-          <freq v="4" /><ampl v="6" /><phase v="0" />
-          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
-        </mvrotsinu>
-      </objreal>
-    </motion>"#;
+    let motion = ROLLING;
     let dp = 0.01;
     let inside = move |s: &mut ParticleState, _: Domain| {
         let nb = s.nb;
@@ -724,15 +695,7 @@ fn gpu_matches_cpu_when_started_mid_motion_as_a_restart_does() {
         ("Visco", "0.02"),
         ("DensityDT", "1"),
     ]);
-    let motion = r#"<motion>
-      <objreal ref="0">
-        <begin mov="1" start="0" />
-        <mvrotsinu id="1" duration="10" anglesunits="degrees">
-          <freq v="4" /><ampl v="6" /><phase v="0" />
-          <axisp1 x="0.2" y="-1" z="0" /><axisp2 x="0.2" y="1" z="0" />
-        </mvrotsinu>
-      </objreal>
-    </motion>"#;
+    let motion = ROLLING;
     let dp = 0.01;
     let dir = temp_dir("gpu2d-restart");
     let (case, s) = processed_setup(&dir, "Tank", &tank_xml(false, dp, &params, motion, ""));

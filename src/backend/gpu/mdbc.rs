@@ -75,6 +75,7 @@ pub(super) fn build(
     let mut bindings = vec![
         (0, Access::Uniform, &b.params),
         (1, Access::Write, &b.posr),
+        (2, Access::Read, &b.velp),
         (3, Access::Read, &sort.starts),
         (8, Access::Read, &b.idp),
         (12, Access::Read, &b.ghost),
@@ -86,11 +87,7 @@ pub(super) fn build(
     };
     if mdbc.is_mdbc2() {
         constants.extend([("SLIP", slip), ("CS0", scheme.cs0), ("DP", scheme.dp)]);
-        bindings.extend([
-            (2, Access::Read, &b.velp),
-            (13, Access::Write, &b.wall),
-            (14, Access::Read, &b.mace),
-        ]);
+        bindings.extend([(13, Access::Write, &b.wall), (14, Access::Read, &b.mace)]);
     }
     Ok(Some(kernels::kernel(
         ctx,
