@@ -396,28 +396,70 @@ fn free_3d_tank_cylinder_and_piston() {
     );
 }
 
-/// CaseFlexibleObstacle (2D; GenCase v5.0 stops on an unrelated element before its free
-/// particles, so no count exists): its shapes-only free boxes and its free solid boxes (the
-/// fluid, the gate) are drawn, then its tank, a free face-mode box with `<layers vdp="1*,2,3">`,
-/// is refused naming the command, free drawing and the layers.
+/// CaseFlexibleObstacle (2D, dp = 1 mm; GenCase v5.0 stops on an unrelated element before its
+/// free particles, so no count exists): every block is free-drawn, and each is held to its
+/// geometry here, counted independently of the generator.
+/// - The tank, a face-mode box 0.8 × 0.6 m `all^front^back` with `<layers vdp="1*,2,3">`: every
+///   particle on one of the three rectangles offset 1, 2 and 3 dp outwards, each side of length L
+///   in ⌊L/dp + ½⌋ even intervals (so 2·(n_x + n_z) particles per layer).
+/// - The fluid, a solid box 0.2 × 0.2 m: the 201 × 201 grid; the tank's first layer 1 dp from it.
+/// - The gate's solid box starts at the fluid's last column (x = 0.2): the 201 coincident
+///   particles are kept and reported, naming the gate's command.
+/// - The ten DEM-beam boxes (floating mk 10–19): 5 × 10 particles each.
 #[test]
-fn free_solid_boxes_draw_until_a_layered_face_box() {
+fn free_face_box_with_layers_draws_the_tank_walls() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
     let name = "CaseFlexibleObstacle";
     let def = shared.join(format!("compat-corpus/dualsphysics/{name}/{name}_Def.xml"));
     let c = case::load(&def, &LoadOptions::default()).case.unwrap();
-    match gencase::generate(&c, &GenOptions::default()) {
-        Err(GenError::Unimplemented {
-            command, why, pos, ..
-        }) => {
-            assert_eq!((command, pos.line), ("drawbox", 99), "{why}");
-            assert!(
-                why.contains("free drawing") && why.contains("<layers>"),
-                "{why}"
-            );
-        }
-        other => panic!("want the tank refused, got {:?}", other.map(|g| g.blocks)),
+    let g = gencase::generate(&c, &GenOptions::default()).expect("CaseFlexibleObstacle generates");
+    let dp = 0.001;
+    let block = |kind: BlockKind, mk: u32| {
+        g.particles
+            .iter()
+            .filter(|p| p.kind == kind && p.mk_local == mk)
+            .map(|p| p.pos)
+            .collect::<Vec<_>>()
+    };
+    let tank = block(BlockKind::Fixed, 0);
+    let intervals = |len: f64| (len / dp + 0.5).floor();
+    let expected: f64 = [1.0, 2.0, 3.0]
+        .iter()
+        .map(|v| 2.0 * (intervals(0.8 + 2.0 * v * dp) + intervals(0.6 + 2.0 * v * dp)))
+        .sum();
+    assert_eq!(tank.len() as f64, expected);
+    let on_layer = |p: &[f64; 3], v: f64| {
+        let d = v * dp;
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        let within = |a: f64, lo: f64, hi: f64| a > lo - 1e-9 && a < hi + 1e-9;
+        ((near(p[0], -d) || near(p[0], 0.8 + d)) && within(p[2], -d, 0.6 + d))
+            || ((near(p[2], -d) || near(p[2], 0.6 + d)) && within(p[0], -d, 0.8 + d))
+    };
+    assert!(tank
+        .iter()
+        .all(|p| [1.0, 2.0, 3.0].iter().any(|&v| on_layer(p, v)) && p[1] == 0.0));
+    let fluid = block(BlockKind::Fluid, 0);
+    assert_eq!(fluid.len(), 201 * 201);
+    let closest = fluid
+        .iter()
+        .flat_map(|f| tank.iter().map(move |t| (f[0] - t[0]).hypot(f[2] - t[2])))
+        .fold(f64::INFINITY, f64::min);
+    assert!((closest - dp).abs() < 1e-9, "fluid to tank {closest}");
+    let gate = block(BlockKind::Moving, 1);
+    assert_eq!(gate.len(), 6 * 251);
+    let notice = g
+        .diags
+        .items()
+        .iter()
+        .find(|d| d.message.contains("particles overlap"))
+        .expect("the gate's overlap with the fluid is reported");
+    assert_eq!(notice.pos.line, 91, "{}", notice.message);
+    assert!(notice
+        .message
+        .contains("201 of this command's particles (mkbound 1)"));
+    for mk in 10..20 {
+        assert_eq!(block(BlockKind::Floating, mk).len(), 5 * 10, "beam mk {mk}");
     }
 }

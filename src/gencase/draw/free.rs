@@ -44,10 +44,16 @@
 //! counts, fluid included, match exactly), a 3D face-mode one as rings along its axis and capped
 //! ends, one surface per layer ([`cylinder_faces`]; CaseImpellersNN's counts match exactly).
 //!
-//! Other primitives, face-mode boxes, boxes with `<layers>` and closed extrusions are refused by
-//! [`points`] with the reason (the caller reports it as not implemented).
+//! A face-mode `drawbox` (with or without `<layers>`) is its drawn faces on the solid box's
+//! grid, per layer ([`face_box`], deltasph's rule: no reference generates one).
+//!
+//! Other primitives, rotated boxes, solid boxes with `<layers>` outside face mode and closed
+//! extrusions are refused by [`points`] with the reason (the caller reports it as not
+//! implemented).
 
-use crate::case::commands::{BoxFill, BoxGeom, Command, DrawMode, NodeType, Xyz};
+use crate::case::commands::{BoxFill, BoxGeom, Command, DrawMode, Faces, NodeType, Xyz};
+
+use super::boxes::layer_bounds;
 
 use super::matrix::Affine;
 use super::shapes::open_offsets;
@@ -91,6 +97,9 @@ pub(super) fn points(
             extrude,
             ..
         } => extrusion(lat, m, points, *extrude, vdps)?,
+        Command::DrawBox { fill, geom, .. } if !fill.solid || mode == DrawMode::Face => {
+            face_box(lat, m, *fill, geom, vdps)?
+        }
         Command::DrawBox { fill, geom, .. } => solid_box(lat, m, *fill, geom, vdps)?,
         _ => return Err("free drawing of this command is not implemented".into()),
     };
@@ -202,8 +211,8 @@ fn solid_box(
 ) -> Result<Vec<Xyz>, String> {
     if !fill.solid || vdps != [0.0] || !m.is_axis_aligned() {
         return Err(
-            "free drawing of a drawbox is implemented for an axis-aligned solid box without \
-             <layers> only"
+            "free drawing of a solid drawbox is implemented axis-aligned, and with <layers> \
+             in face mode only"
                 .into(),
         );
     }
@@ -231,6 +240,108 @@ fn solid_box(
     }
     Ok(out)
 }
+
+/// The free particles of a face-mode drawbox (a face fill in any draw mode, or a solid fill in
+/// face mode: its six faces), axis-aligned, with `<layers>`: per layer offset v, the box's
+/// bounds moved as lattice drawing moves them ([`layer_bounds`]: each drawn face v·dp along its
+/// outward normal, the others kept), then the grid of [`solid_box`] on those bounds restricted
+/// to the drawn faces, a point shared by two faces once. In 2D the faces are cut by the plane
+/// y = `data2dposy`, which leaves the drawn sides of the x–z rectangle (front and back never
+/// cross it). deltasph's rule, the face analogue of the solid box's grid and of the layered
+/// extrusions' mitred offsets: no GenCase v5.0 reference generates such a box (CaseFlexibleObstacle,
+/// the corpus' one use, stops in GenCase v5.0 on a later element).
+fn face_box(
+    lat: &Lattice,
+    m: &Affine,
+    fill: BoxFill,
+    geom: &BoxGeom,
+    vdps: &[f64],
+) -> Result<Vec<Xyz>, String> {
+    if !m.is_axis_aligned() {
+        return Err("free drawing of a drawbox under a rotation is not implemented".into());
+    }
+    let a = m.apply(geom.point);
+    let b = m.apply(std::array::from_fn(|k| geom.point[k] + geom.size[k]));
+    let lo: Xyz = std::array::from_fn(|k| a[k].min(b[k]));
+    let hi: Xyz = std::array::from_fn(|k| a[k].max(b[k]));
+    // A mirroring scale swaps a pair of faces: `left` is then the box's high-x side.
+    let mut faces = if fill.solid { Faces::ALL } else { fill.faces };
+    for (k, low, high) in FACE_AXES {
+        if m.0[k][k] < 0.0 {
+            let (l, h) = (faces.contains(low), faces.contains(high));
+            faces = Faces(faces.0 & !(low.0 | high.0));
+            if l {
+                faces = faces | high;
+            }
+            if h {
+                faces = faces | low;
+            }
+        }
+    }
+    let fill = BoxFill {
+        solid: false,
+        faces,
+    };
+    let mut out = Vec::new();
+    for &v in vdps {
+        let (l, h) = layer_bounds(fill, lo, hi, v * lat.dp);
+        if (0..3).any(|k| h[k] < l[k]) {
+            continue;
+        }
+        let axis = |k: usize| -> Vec<f64> {
+            if lat.data2d && k == 1 {
+                return vec![lat.origin[1]];
+            }
+            let len = h[k] - l[k];
+            if len == 0.0 {
+                return vec![l[k]];
+            }
+            let n = intervals(len, lat.dp);
+            (0..=n).map(|i| l[k] + len * i as f64 / n as f64).collect()
+        };
+        let grid = [axis(0), axis(1), axis(2)];
+        // The drawn faces as (axis, index on it); a point lies on face f when its index on
+        // f's axis is f's; it is put by the first drawn face it lies on.
+        let drawn: Vec<(usize, usize)> = FACE_AXES
+            .iter()
+            .filter(|&&(k, _, _)| !(lat.data2d && k == 1))
+            .flat_map(|&(k, low, high)| {
+                let last = grid[k].len() - 1;
+                [(low, 0), (high, last)]
+                    .into_iter()
+                    .filter(move |&(f, _)| faces.contains(f))
+                    .map(move |(_, i)| (k, i))
+            })
+            .collect();
+        for (f, &(k, i)) in drawn.iter().enumerate() {
+            let (u, w) = ((k + 1) % 3, (k + 2) % 3);
+            for (ju, &xu) in grid[u].iter().enumerate() {
+                for (jw, &xw) in grid[w].iter().enumerate() {
+                    let mut idx = [0; 3];
+                    idx[k] = i;
+                    idx[u] = ju;
+                    idx[w] = jw;
+                    if drawn[..f].iter().any(|&(g, gi)| idx[g] == gi) {
+                        continue;
+                    }
+                    let mut x = [0.0; 3];
+                    x[k] = grid[k][i];
+                    x[u] = xu;
+                    x[w] = xw;
+                    out.push(x);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The box axes with their low and high faces.
+const FACE_AXES: [(usize, Faces, Faces); 3] = [
+    (0, Faces::LEFT, Faces::RIGHT),
+    (1, Faces::FRONT, Faces::BACK),
+    (2, Faces::BOTTOM, Faces::TOP),
+];
 
 /// ⌊L/dp + ½⌋, at least 1: the intervals free drawing puts along a length L; a half rounds up
 /// even where L/dp falls a rounding error short of it (CaseWavesFrCylinder's cylinder layers
@@ -458,6 +569,47 @@ pub(super) fn clear_nodes(lat: &mut Lattice, free: &[FreeParticle]) {
     }
 }
 
+/// Free particles closer than this many dp to a particle of another block are reported.
+pub const OVERLAP: f64 = 0.5;
+
+/// How many of the new points `pts` (of block `kind`, `mk`) lie closer than [`OVERLAP`]·dp to
+/// a free particle of another block drawn before, with the first such pair (new point, earlier
+/// particle); `None` when none does. Free drawing does not merge particles (GenCase keeps even the coincident rows of
+/// two extrusions that meet), so such overlaps are kept and reported.
+pub(super) fn overlaps(
+    earlier: &[FreeParticle],
+    pts: &[Xyz],
+    kind: NodeType,
+    mk: u16,
+    dp: f64,
+) -> Option<(usize, Xyz, FreeParticle)> {
+    let size = OVERLAP * dp;
+    let cell = |x: &Xyz| x.map(|v| (v / size).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
+    for (i, f) in earlier.iter().enumerate() {
+        if (f.kind, f.mk) != (kind, mk) {
+            grid.entry(cell(&f.pos)).or_default().push(i);
+        }
+    }
+    let mut count = 0;
+    let mut first = None;
+    for x in pts {
+        let c = cell(x);
+        let near = (0..27).find_map(|n| {
+            let key = [c[0] + n / 9 - 1, c[1] + n / 3 % 3 - 1, c[2] + n % 3 - 1];
+            grid.get(&key)?
+                .iter()
+                .map(|&i| earlier[i])
+                .find(|f| norm(sub(f.pos, *x)) < size)
+        });
+        if let Some(f) = near {
+            count += 1;
+            first.get_or_insert((*x, f));
+        }
+    }
+    first.map(|(x, f)| (count, x, f))
+}
+
 /// The order of free particles inside their block: by nearest lattice node (x-major, then y,
 /// then z), then by z. GenCase's own order is not this one: in CaseWaveTank it agrees for 1208
 /// of the 1659 free particles (the three layers of a node column come in another order where
@@ -570,16 +722,100 @@ mod tests {
         assert!(pts.contains(&[0.0; 3]) && pts.contains(&[0.25, 0.34, 0.5]));
         assert!(pts.iter().any(|p| (p[0] - 0.25 / 3.0).abs() < 1e-15));
         assert!(all_apart(&pts, 0.08));
-        let faces = BoxFill::default();
-        let c = Command::DrawBox {
-            fill: faces,
-            geom: BoxGeom {
-                point: [0.0; 3],
-                size: [0.2; 3],
+        // A solid box with layers is drawn in face mode only.
+        assert!(points(&lat, &Affine::IDENTITY, &c, &[0.0, 1.0], DrawMode::Full).is_err());
+    }
+
+    fn face_box_command(faces: Faces, point: Xyz, size: Xyz) -> Command {
+        Command::DrawBox {
+            fill: BoxFill {
+                solid: false,
+                faces,
             },
+            geom: BoxGeom { point, size },
             layers: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn face_box_layers_are_the_drawn_faces_of_offset_grids() {
+        let lat = lattice([-1.0; 3], [1.0; 3], 0.1);
+        let open = Faces::BOTTOM | Faces::LEFT | Faces::RIGHT | Faces::FRONT | Faces::BACK;
+        let c = face_box_command(open, [0.0; 3], [0.2, 0.3, 0.4]);
+        let pts = points(&lat, &Affine::IDENTITY, &c, &[0.0, 1.0], DrawMode::Full).unwrap();
+        // Counted by brute force over each layer's whole grid: layer 0 has 2 × 3 × 4 intervals
+        // on 0..0.2 × 0..0.3 × 0..0.4; layer 1 moves the five drawn faces out by dp and keeps
+        // the top: 4 × 5 × 5 intervals on −0.1..0.3 × −0.1..0.4 × −0.1..0.4.
+        let on_open_faces = |n: [usize; 3]| {
+            let mut count = 0;
+            for i in 0..=n[0] {
+                for j in 0..=n[1] {
+                    for k in 0..=n[2] {
+                        count += usize::from(i == 0 || i == n[0] || j == 0 || j == n[1] || k == 0);
+                    }
+                }
+            }
+            count
         };
-        assert!(points(&lat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).is_err());
+        assert_eq!(
+            pts.len(),
+            on_open_faces([2, 3, 4]) + on_open_faces([4, 5, 5])
+        );
+        let (layer0, layer1) = pts.split_at(on_open_faces([2, 3, 4]));
+        assert!(all_apart(layer0, 0.1 - 1e-12) && all_apart(layer1, 0.1 - 1e-12));
+        let has = |pts: &[Xyz], x: Xyz| pts.iter().any(|p| norm(sub(*p, x)) < 1e-12);
+        assert!(has(layer1, [-0.1, -0.1, -0.1]) && has(layer1, [0.3, 0.4, 0.4]));
+        // The open top: its plane holds only the side faces' top edges.
+        let on_side = |p: &Xyz| [0.0, 0.2].contains(&p[0]) || [0.0, 0.3].contains(&p[1]);
+        assert!(layer0.iter().filter(|p| p[2] == 0.4).all(on_side));
+        assert_eq!(layer0.iter().filter(|p| p[2] == 0.4).count(), 2 * (2 + 3));
+        // A mirroring scale draws the same faces of the same box.
+        let mirror = Affine([
+            [-1.0, 0.0, 0.0, 0.2],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ]);
+        let c = face_box_command(Faces::LEFT, [0.0; 3], [0.2, 0.3, 0.4]);
+        let mirrored = points(&lat, &mirror, &c, &[0.0], DrawMode::Full).unwrap();
+        assert!(mirrored.iter().all(|p| p[0] == 0.2) && mirrored.len() == 4 * 5);
+    }
+
+    #[test]
+    fn face_box_in_2d_is_the_drawn_sides_of_its_rectangle() {
+        let def = crate::case::Definition {
+            dp: 0.1,
+            pointref: None,
+            pointmin: [-2.0, 0.0, -2.0],
+            pointmax: [2.0, 0.0, 2.0],
+            data2d: true,
+            data2dposy: 0.0,
+        };
+        let lat = Lattice::new(&def, 1 << 30).unwrap();
+        let sides = Faces::BOTTOM | Faces::TOP | Faces::LEFT | Faces::RIGHT;
+        let c = face_box_command(sides, [0.0, -0.05, 0.0], [0.8, 0.1, 0.6]);
+        let pts = points(&lat, &Affine::IDENTITY, &c, &[1.0, 2.0], DrawMode::Full).unwrap();
+        // Layer 1: 1.0 × 0.8 (10 and 8 intervals), 36 points round; layer 2: 1.2 × 1.0, 44.
+        assert_eq!(pts.len(), 36 + 44);
+        assert!(pts.iter().all(|p| p[1] == 0.0));
+        let on_rect = |p: &Xyz, d: f64| {
+            let near = |x: f64, y: f64| (x - y).abs() < 1e-12;
+            (near(p[0], -d) || near(p[0], 0.8 + d))
+                && (-d - 1e-12..=0.6 + d + 1e-12).contains(&p[2])
+                || (near(p[2], -d) || near(p[2], 0.6 + d))
+                    && (-d - 1e-12..=0.8 + d + 1e-12).contains(&p[0])
+        };
+        assert!(pts[..36].iter().all(|p| on_rect(p, 0.1)));
+        assert!(pts[36..].iter().all(|p| on_rect(p, 0.2)));
+        assert!(all_apart(&pts[..36], 0.1 - 1e-12));
+        // Open at the top: the top keeps its bound, the sides rise to it (0.7: 7 intervals).
+        let c = face_box_command(
+            Faces::BOTTOM | Faces::LEFT | Faces::RIGHT,
+            [0.0, -0.05, 0.0],
+            [0.8, 0.1, 0.6],
+        );
+        let pts = points(&lat, &Affine::IDENTITY, &c, &[1.0], DrawMode::Full).unwrap();
+        assert_eq!(pts.len(), 11 + 7 + 7);
+        assert!(pts.iter().all(|p| p[2] <= 0.6 + 1e-12));
     }
 
     #[test]

@@ -272,7 +272,14 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
         };
         if at.command.draws() {
             if st.free {
-                free_draw(lat, &st, at, &mut recorded, &mut free_particles)?;
+                free_draw(
+                    lat,
+                    &st,
+                    at,
+                    &mut recorded,
+                    &mut free_particles,
+                    &mut notices,
+                )?;
                 continue;
             }
             if st.mode == DrawMode::Wire {
@@ -669,6 +676,7 @@ fn free_draw(
     at: &CommandAt,
     recorded: &mut Vec<Recorded>,
     out: &mut Vec<free::FreeParticle>,
+    notices: &mut Vec<Notice>,
 ) -> Result<(), GenError> {
     let unimpl = |why: &str| GenError::Unimplemented {
         command: command_name(&at.command),
@@ -725,11 +733,66 @@ fn free_draw(
     let mut p = painter(lat, st.mk.current, &st.mk, at)?;
     free::paint_near(&mut p, &pts);
     let (kind, mk) = p.paint;
+    if matches!(&at.command, C::DrawBox { fill, .. } if !fill.solid || st.mode == DrawMode::Face)
+        && !notices
+            .iter()
+            .any(|n| n.message.starts_with(FACE_BOX_NOTICE))
+    {
+        notices.push(Notice {
+            pos: at.pos,
+            path: at.path.clone(),
+            message: format!(
+                "{FACE_BOX_NOTICE}: deltasph's rule (no GenCase reference draws one): per layer, \
+                 the drawn faces of the box's layer bounds as a grid of ⌊L/dp + ½⌋ even \
+                 intervals per edge, a point shared by two faces once"
+            ),
+        });
+    }
+    let reported = |n: &Notice| n.pos == at.pos && n.message.starts_with(OVERLAP_NOTICE);
+    // A command run again by a runlist is reported once, for its first overlap.
+    if let Some((n, x, f)) =
+        free::overlaps(out, &pts, kind, mk, lat.dp).filter(|_| !notices.iter().any(reported))
+    {
+        notices.push(Notice {
+            pos: at.pos,
+            path: at.path.clone(),
+            message: format!(
+                "{OVERLAP_NOTICE}: {n} of this command's particles ({}) lie closer than {} dp \
+                 to particles drawn earlier for {} (the first at ({:.6}, {:.6}, {:.6})); free \
+                 drawing does not merge particles, so both are kept",
+                block_name(kind, mk),
+                free::OVERLAP,
+                block_name(f.kind, f.mk),
+                x[0],
+                x[1],
+                x[2]
+            ),
+        });
+    }
+    extend_free(out, pts, kind, mk);
+    Ok(())
+}
+
+/// The start of the notice about the rule of free face-mode boxes.
+const FACE_BOX_NOTICE: &str = "free drawing of a face-mode drawbox";
+
+/// The start of the notice about free particles that overlap another block's.
+const OVERLAP_NOTICE: &str = "free drawing: particles overlap";
+
+/// Appends the points `pts` as free particles of block (`kind`, `mk`).
+fn extend_free(out: &mut Vec<free::FreeParticle>, pts: Vec<Xyz>, kind: NodeType, mk: u16) {
     out.extend(
         pts.into_iter()
             .map(|pos| free::FreeParticle { pos, kind, mk }),
     );
-    Ok(())
+}
+
+/// "mkbound 3" or "mkfluid 0": a block as the case names it.
+fn block_name(kind: NodeType, mk: u16) -> String {
+    match kind {
+        NodeType::Fluid => format!("mkfluid {mk}"),
+        _ => format!("mkbound {mk}"),
+    }
 }
 
 /// Whether the arm of `c` in [`run`] records its own shape (or why it has none).
