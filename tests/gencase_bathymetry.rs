@@ -510,9 +510,48 @@ fn unimplemented_inputs_say_so() {
     let mut b = flat_bed("bathy-unimpl-grid");
     b.grid.as_mut().unwrap().file = Some(PathBuf::from("grid.xyz"));
     assert!(unimpl(&b).contains("<grid file>"));
-    let mut b = flat_bed("bathy-unimpl-vtk");
-    b.zpoints.as_mut().unwrap().file = PathBuf::from("points.vtk");
-    assert!(unimpl(&b).contains("VTK points files"));
+}
+
+/// A `<zpoints file>` in legacy VTK: the points of a bumpy survey saved as VTK (by
+/// `savepoints`' writer) give the same grid as the XYZ text they came from; a broken VTK file is
+/// an error naming it.
+#[test]
+fn vtk_points_files_read_like_xyz() {
+    let dir = common::run::temp_dir("bathy-vtk");
+    let bump = |x: f64, y: f64| 0.3 * (-(x - 2.0).powi(2) - (y - 1.0).powi(2)).exp();
+    let file = write_xyz(&dir, "bump.xyz", &scattered(300, 4.0, 2.0), bump);
+    let from_xyz = bathy(file, 0.5, rect([0.0, 0.0], [4.0, 2.0]));
+    let built = bathymetry::build(&from_xyz).unwrap();
+    let vtk = dir.join("bump.vtk");
+    let mut raw = from_xyz.clone();
+    raw.zpoints.as_mut().unwrap().selection = None;
+    std::fs::write(
+        &vtk,
+        bathymetry::points_vtk(&bathymetry::build(&raw).unwrap().points),
+    )
+    .unwrap();
+    let mut from_vtk = from_xyz.clone();
+    from_vtk.zpoints.as_mut().unwrap().file = vtk.clone();
+    let again = bathymetry::build(&from_vtk).unwrap();
+    assert!(close(&again.grid.xs, &built.grid.xs) && close(&again.grid.ys, &built.grid.ys));
+    assert!(
+        again
+            .grid
+            .z
+            .iter()
+            .zip(&built.grid.z)
+            .all(|(a, b)| (a - b).abs() < 1e-12),
+        "the VTK points give another bed"
+    );
+    std::fs::write(
+        &vtk,
+        "# vtk DataFile Version 3.0\nsurvey\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n0 0 0\n1 1\n",
+    )
+    .unwrap();
+    match bathymetry::build(&from_vtk) {
+        Err(BathyError::Invalid(m)) => assert!(m.contains("bump.vtk"), "{m}"),
+        other => panic!("expected a read error, got {other:?}"),
+    }
 }
 
 #[test]

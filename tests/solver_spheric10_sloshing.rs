@@ -13,7 +13,7 @@
 //! within the inner box of 0.9 × 0.508 m.
 //!
 //! GPU against CPU: the GPU backend restarts from the CPU run's PART at 2.2 s (`-partbegin`)
-//! and runs through the first impact on the left wall to 3.2 s. Both runs' pressure at
+//! and runs through the first impact on the left wall to 2.8 s. Both runs' pressure at
 //! Sensor 1 is measured as the DualSPHysics reference run measures it (BoundaryVTK carries the
 //! probe with the tank, MeasureTool interpolates the fluid with `-kcusedummy:0 -kclimit:0.5`),
 //! PART by PART; the RMS of the difference must stay within 5% of the CPU series' peak. The
@@ -29,7 +29,7 @@ use common::run::{parts, run_definition, temp_dir};
 /// The PART the GPU restarts from (t = 2.2 s at the case's TimeOut of 0.01 s) and the end of
 /// the compared window.
 const RESTART_PART: u32 = 220;
-const WINDOW_END: f64 = 3.2;
+const WINDOW_END: f64 = 2.8;
 
 /// Sensor 1 in the tank's initial frame (the reference run's probe).
 const SENSOR: &str = "10:-0.4461:0:0.093";

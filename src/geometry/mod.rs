@@ -214,6 +214,28 @@ pub fn parse_mesh(bytes: &[u8], format: MeshFormat, path: &Path) -> Result<TriMe
     Ok(mesh)
 }
 
+/// The points of a legacy VTK polydata file (its `POINTS`; cells are read and ignored): a
+/// point cloud such as a bathymetry survey. A non-finite coordinate is an error naming the point.
+pub fn read_vtk_points(path: &Path) -> Result<Vec<Xyz>, MeshError> {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mesh = vtk::parse(&bytes, path)?;
+    if let Some(i) = mesh
+        .vertices
+        .iter()
+        .position(|v| v.iter().any(|c| !c.is_finite()))
+    {
+        return Err(MeshError::parse(
+            path,
+            None,
+            format!("point {i} has a non-finite coordinate"),
+        ));
+    }
+    Ok(mesh.vertices)
+}
+
 /// The format a file name suggests (`.stl`, `.obj`, `.ply`, `.vtk`), case-insensitive.
 pub fn format_from_path(path: &Path) -> Option<MeshFormat> {
     let ext = path.extension()?.to_str()?.to_ascii_lowercase();

@@ -13,7 +13,8 @@
 //! # Rules
 //! 1. **Points.** The `<zpoints file>` is text, one point per line: three numbers separated by
 //!    blanks, tabs, commas or semicolons; empty lines and lines starting with `#` are skipped.
-//!    Any other line is an error naming the file and line. VTK points files are not implemented.
+//!    Any other line is an error naming the file and line. A `.vtk` file is read as legacy VTK
+//!    polydata: its `POINTS` are the points (cells ignored), as GenCase's template allows.
 //! 2. **Transforms** (*choice*): `<move>`, `<rotate angx angy angz>` (degrees; `x y z` is read
 //!    when the `ang…` spelling is absent) and `<scale>` compose as the `drawfile…` children do
 //!    ([`super::mesh`]: every scale, then every rotation, then every move), so the corpus'
@@ -237,15 +238,14 @@ fn load_points(zp: &ZPoints) -> Result<Vec<Xyz>, BathyError> {
         .file
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("vtk"));
-    if is_vtk {
-        return Err(BathyError::Unimplemented(format!(
-            "{}: VTK points files are not implemented (use XYZ text)",
-            zp.file.display()
-        )));
-    }
-    let text = std::fs::read_to_string(&zp.file)
-        .map_err(|e| BathyError::Invalid(format!("{}: {e}", zp.file.display())))?;
-    let mut points = parse_xyz(&zp.file, &text)?;
+    let mut points = if is_vtk {
+        crate::geometry::read_vtk_points(&zp.file)
+            .map_err(|e| BathyError::Invalid(e.to_string()))?
+    } else {
+        let text = std::fs::read_to_string(&zp.file)
+            .map_err(|e| BathyError::Invalid(format!("{}: {e}", zp.file.display())))?;
+        parse_xyz(&zp.file, &text)?
+    };
     transform_points(&mut points, &zp.transforms);
     if let Some(r) = &zp.selection {
         points.retain(|p| inside(r, p));

@@ -27,7 +27,8 @@
 //!   `0,1,2,3` gives 2872 = Σₖ (706 + 8k) particles (its .bi4 matches node by node); in
 //!   CaseDamBreak3D the obstacle `all^bottom` with `0,-1,-2` keeps its bottom bound and gives
 //!   GenCase's 7083 nodes (6787 if the bottom moved too), and the tank's four open boxes give
-//!   356514.
+//!   356514. Under a rotation (no corpus case has one) each layer is taken in the box's own
+//!   coordinates, v·dp over the matrix' scale along the axis, and drawn as a rotated box.
 //! - Solid mode in 3D also keeps the nodes of the two x faces (`left`, `right`) that lie on
 //!   the faces' diagonal from the (low y, low z) corner to the (high y, high z) corner and off
 //!   the box's edges: a node `(j, k)` of a face spanning `jₗ..=jₕ × kₗ..=kₕ` is on it when
@@ -60,9 +61,21 @@ use crate::case::commands::{BoxFill, DrawMode, Faces};
 /// for a solid fill). See the module comment for the evidence.
 pub(super) fn layer_bounds(
     fill: BoxFill,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    d: f64,
+) -> ([f64; 3], [f64; 3]) {
+    layer_bounds_by_axis(fill, lo, hi, [d; 3])
+}
+
+/// [`layer_bounds`] with the offset given per axis (`d[a]` for the two faces on axis `a`): a
+/// box under a rotation or scale takes its layers in its own coordinates, where a world offset
+/// of v·dp is v·dp divided by the matrix' scale along that axis.
+pub(super) fn layer_bounds_by_axis(
+    fill: BoxFill,
     mut lo: [f64; 3],
     mut hi: [f64; 3],
-    d: f64,
+    d: [f64; 3],
 ) -> ([f64; 3], [f64; 3]) {
     let faces = if fill.solid { Faces::ALL } else { fill.faces };
     for (a, low, high) in [
@@ -71,10 +84,10 @@ pub(super) fn layer_bounds(
         (2, Faces::BOTTOM, Faces::TOP),
     ] {
         if faces.contains(low) {
-            lo[a] -= d;
+            lo[a] -= d[a];
         }
         if faces.contains(high) {
-            hi[a] += d;
+            hi[a] += d[a];
         }
     }
     (lo, hi)

@@ -47,6 +47,12 @@
 //! A face-mode `drawbox` (with or without `<layers>`) is its drawn faces on the solid box's
 //! grid, per layer ([`face_box`], deltasph's rule: no reference generates one).
 //!
+//! Points are put where they are; lines follow the segments' rule above; a `drawquadri` is the
+//! bilinear grid of ⌊L/dp + ½⌋ intervals along its first two sides, a `drawtriangle` the
+//! barycentric grid of its longest side's intervals ([`quadri`], [`triangle`]; deltasph's rules,
+//! as GenCase's template uses these commands in free mode without a reference output). In 2D
+//! they must lie in the case's plane.
+//!
 //! Other primitives, rotated boxes, solid boxes with `<layers>` outside face mode and closed
 //! extrusions are refused by [`points`] with the reason (the caller reports it as not
 //! implemented).
@@ -97,6 +103,24 @@ pub(super) fn points(
             extrude,
             ..
         } => extrusion(lat, m, points, *extrude, vdps)?,
+        Command::DrawPoint(x) => on_plane(lat, vec![m.apply(*x)])?,
+        Command::DrawPoints(v) => on_plane(lat, v.iter().map(|&x| m.apply(x)).collect())?,
+        Command::DrawLine(v) => {
+            let mut out = Vec::new();
+            polyline(&v.map(|x| m.apply(x)), lat.dp, &mut out);
+            on_plane(lat, out)?
+        }
+        Command::DrawLines(v) => {
+            let mut out = Vec::new();
+            polyline(
+                &v.iter().map(|&x| m.apply(x)).collect::<Vec<_>>(),
+                lat.dp,
+                &mut out,
+            );
+            on_plane(lat, out)?
+        }
+        Command::DrawQuadri(v) => on_plane(lat, quadri(&v.map(|x| m.apply(x)), lat.dp))?,
+        Command::DrawTriangle(v) => on_plane(lat, triangle(&v.map(|x| m.apply(x)), lat.dp))?,
         Command::DrawBox { fill, geom, .. } if !fill.solid || mode == DrawMode::Face => {
             face_box(lat, m, *fill, geom, vdps)?
         }
@@ -105,6 +129,68 @@ pub(super) fn points(
     };
     out.retain(|x| kept(lat, *x));
     Ok(out)
+}
+
+/// `pts`, or an error when the case is 2D and one of them lies off its plane y = `data2dposy`
+/// (a free particle there would not be part of the 2D case).
+fn on_plane(lat: &Lattice, pts: Vec<Xyz>) -> Result<Vec<Xyz>, String> {
+    if lat.data2d {
+        if let Some(p) = pts
+            .iter()
+            .find(|p| (p[1] - lat.origin[1]).abs() > 1e-6 * lat.dp)
+        {
+            return Err(format!(
+                "a free particle at ({}, {}, {}) lies off the 2D case's plane y = {}",
+                p[0], p[1], p[2], lat.origin[1]
+            ));
+        }
+    }
+    Ok(pts)
+}
+
+/// The free particles of a drawquadri p0 p1 p2 p3: the bilinear grid of ⌊L/dp + ½⌋ even
+/// intervals along p0 → p1 and along p0 → p3 (the lengths of those two sides), corners and
+/// edges included: on a rectangle, an even grid. deltasph's rule (no reference draws one), the
+/// surface analogue of the segments' rule.
+fn quadri(v: &[Xyz; 4], dp: f64) -> Vec<Xyz> {
+    let (nu, nw) = (
+        intervals(norm(sub(v[1], v[0])), dp),
+        intervals(norm(sub(v[3], v[0])), dp),
+    );
+    let mut out = Vec::with_capacity((nu + 1) * (nw + 1));
+    for i in 0..=nu {
+        let s = i as f64 / nu as f64;
+        for j in 0..=nw {
+            let t = j as f64 / nw as f64;
+            out.push(std::array::from_fn(|k| {
+                (1.0 - s) * (1.0 - t) * v[0][k]
+                    + s * (1.0 - t) * v[1][k]
+                    + s * t * v[2][k]
+                    + (1.0 - s) * t * v[3][k]
+            }));
+        }
+    }
+    out
+}
+
+/// The free particles of a drawtriangle p0 p1 p2: with n = ⌊L/dp + ½⌋ for its longest side L,
+/// the points p0 + (i/n)(p1 − p0) + (j/n)(p2 − p0), i + j ≤ n, its corners and sides included.
+/// deltasph's rule (no reference draws one).
+fn triangle(v: &[Xyz; 3], dp: f64) -> Vec<Xyz> {
+    let longest = [(0, 1), (1, 2), (2, 0)]
+        .iter()
+        .map(|&(a, b)| norm(sub(v[b], v[a])))
+        .fold(0.0, f64::max);
+    let n = intervals(longest, dp);
+    let (e1, e2) = (sub(v[1], v[0]), sub(v[2], v[0]));
+    let mut out = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n - i {
+            let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+            out.push(std::array::from_fn(|k| v[0][k] + s * e1[k] + t * e2[k]));
+        }
+    }
+    out
 }
 
 /// The free particles of a drawcylinder: a 2D full-mode disc without `<layers>` ([`disc`]), a
@@ -610,6 +696,27 @@ pub(super) fn overlaps(
     first.map(|(x, f)| (count, x, f))
 }
 
+/// The notice owed to a free-drawn command whose rule is deltasph's own (no GenCase reference
+/// output draws it), once per run and kind: its start identifies it, the whole states the rule.
+pub(super) fn own_rule(c: &Command, mode: DrawMode) -> Option<&'static str> {
+    match c {
+        Command::DrawBox { fill, .. } if !fill.solid || mode == DrawMode::Face => Some(
+            "free drawing of a face-mode drawbox follows deltasph's rule (no GenCase reference \
+             draws one): per layer, the drawn faces of the box's layer bounds as a grid of \
+             ⌊L/dp + ½⌋ even intervals per edge, a point shared by two faces once",
+        ),
+        Command::DrawQuadri(_) => Some(
+            "free drawing of a drawquadri follows deltasph's rule (no GenCase reference draws \
+             one): the bilinear grid of ⌊L/dp + ½⌋ even intervals along its first two sides",
+        ),
+        Command::DrawTriangle(_) => Some(
+            "free drawing of a drawtriangle follows deltasph's rule (no GenCase reference draws \
+             one): the barycentric grid of ⌊L/dp + ½⌋ even intervals of its longest side",
+        ),
+        _ => None,
+    }
+}
+
 /// The order of free particles inside their block: by nearest lattice node (x-major, then y,
 /// then z), then by z. GenCase's own order is not this one: in CaseWaveTank it agrees for 1208
 /// of the 1659 free particles (the three layers of a node column come in another order where
@@ -816,6 +923,53 @@ mod tests {
         let pts = points(&lat, &Affine::IDENTITY, &c, &[1.0], DrawMode::Full).unwrap();
         assert_eq!(pts.len(), 11 + 7 + 7);
         assert!(pts.iter().all(|p| p[2] <= 0.6 + 1e-12));
+    }
+
+    #[test]
+    fn free_points_lines_quads_and_triangles() {
+        let lat = lattice([-1.0; 3], [1.0; 3], 0.1);
+        let at = |c: Command| points(&lat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).unwrap();
+        assert_eq!(
+            at(Command::DrawPoint([0.123, 0.2, -0.3])),
+            vec![[0.123, 0.2, -0.3]]
+        );
+        // 0.65 / 0.1 → 7 intervals (the segments' rule), both ends.
+        let line = at(Command::DrawLine([[0.0; 3], [0.65, 0.0, 0.0]]));
+        assert_eq!(line.len(), 8);
+        assert_eq!(line[7], [0.65, 0.0, 0.0]);
+        // A 0.3 × 0.2 rectangle: 3 × 2 intervals, 4 × 3 points, an even grid.
+        let quad = at(Command::DrawQuadri([
+            [0.0; 3],
+            [0.3, 0.0, 0.0],
+            [0.3, 0.0, 0.2],
+            [0.0, 0.0, 0.2],
+        ]));
+        assert_eq!(quad.len(), 12);
+        assert!(all_apart(&quad, 0.1 - 1e-12) && quad.iter().all(|p| p[1] == 0.0));
+        // Legs of 0.2, longest side 0.283 → 3 intervals: (3 + 1)(3 + 2)/2 points.
+        let tri = at(Command::DrawTriangle([
+            [0.0; 3],
+            [0.2, 0.0, 0.0],
+            [0.0, 0.2, 0.0],
+        ]));
+        assert_eq!(tri.len(), 10);
+        assert!(tri
+            .iter()
+            .all(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] + p[1] <= 0.2 + 1e-12));
+        assert!(all_apart(&tri, 0.2 / 3.0 - 1e-12));
+        // In 2D, a free particle off the plane is an error naming it.
+        let def = crate::case::Definition {
+            dp: 0.1,
+            pointref: None,
+            pointmin: [-1.0, 0.0, -1.0],
+            pointmax: [1.0, 0.0, 1.0],
+            data2d: true,
+            data2dposy: 0.0,
+        };
+        let flat = Lattice::new(&def, 1 << 30).unwrap();
+        let c = Command::DrawLine([[0.0; 3], [0.5, 0.5, 0.0]]);
+        let err = points(&flat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).unwrap_err();
+        assert!(err.contains("off the 2D case's plane y = 0"), "{err}");
     }
 
     #[test]

@@ -414,23 +414,18 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 }
                 let offsets = layer_offsets(layers).map_err(|w| unimpl(&w))?;
                 if !st.matrix.is_axis_aligned() {
-                    if offsets != [0.0] {
-                        return Err(unimpl("<layers> under a rotation is not implemented"));
-                    }
                     if st.drawpoints {
-                        let c: [Xyz; 8] = std::array::from_fn(|n| {
-                            let q = std::array::from_fn(|a| {
-                                geom.point[a] + if n >> a & 1 == 1 { geom.size[a] } else { 0.0 }
-                            });
-                            shapes::grid(lat, &st.matrix, q)
-                        });
-                        let shape = if st.mode == DrawMode::Wire {
-                            wire::box_shape(&c, *fill)
-                        } else {
-                            shapes::box_shape(c, *fill)
-                        };
                         let mut p = painter(lat, st.mk.current, &st.mk, at)?;
-                        shapes::draw(&mut p, &shape, st.mode);
+                        for v in offsets {
+                            let c = rotated_layer_corners(&st.matrix, *fill, geom, v * p.lat.dp)
+                                .map(|x| shapes::grid(p.lat, &Affine::IDENTITY, x));
+                            let shape = if st.mode == DrawMode::Wire {
+                                wire::box_shape(&c, *fill)
+                            } else {
+                                shapes::box_shape(c, *fill)
+                            };
+                            shapes::draw(&mut p, &shape, st.mode);
+                        }
                     }
                 } else if st.drawpoints {
                     let (lo, hi) = world_box(&st.matrix, geom);
@@ -717,6 +712,12 @@ fn free_draw(
         C::DrawBox { fill, geom, layers } => {
             (layers, box_surfaces(st, lat.dp, *fill, geom, layers))
         }
+        C::DrawPoint(_)
+        | C::DrawPoints(_)
+        | C::DrawLine(_)
+        | C::DrawLines(_)
+        | C::DrawTriangle(_)
+        | C::DrawQuadri(_) => (&Vec::new(), primitive_surfaces(st, &at.command)),
         _ => return Err(unimpl("not implemented for this command")),
     };
     let vdps = layer_offsets(layers).map_err(|w| unimpl(&w))?;
@@ -733,20 +734,15 @@ fn free_draw(
     let mut p = painter(lat, st.mk.current, &st.mk, at)?;
     free::paint_near(&mut p, &pts);
     let (kind, mk) = p.paint;
-    if matches!(&at.command, C::DrawBox { fill, .. } if !fill.solid || st.mode == DrawMode::Face)
-        && !notices
-            .iter()
-            .any(|n| n.message.starts_with(FACE_BOX_NOTICE))
-    {
-        notices.push(Notice {
-            pos: at.pos,
-            path: at.path.clone(),
-            message: format!(
-                "{FACE_BOX_NOTICE}: deltasph's rule (no GenCase reference draws one): per layer, \
-                 the drawn faces of the box's layer bounds as a grid of ⌊L/dp + ½⌋ even \
-                 intervals per edge, a point shared by two faces once"
-            ),
-        });
+    if let Some(rule) = free::own_rule(&at.command, st.mode) {
+        let kind_of = |m: &str| m.split(" follows").next().map(str::to_owned);
+        if !notices.iter().any(|n| kind_of(&n.message) == kind_of(rule)) {
+            notices.push(Notice {
+                pos: at.pos,
+                path: at.path.clone(),
+                message: rule.to_string(),
+            });
+        }
     }
     let reported = |n: &Notice| n.pos == at.pos && n.message.starts_with(OVERLAP_NOTICE);
     // A command run again by a runlist is reported once, for its first overlap.
@@ -772,9 +768,6 @@ fn free_draw(
     extend_free(out, pts, kind, mk);
     Ok(())
 }
-
-/// The start of the notice about the rule of free face-mode boxes.
-const FACE_BOX_NOTICE: &str = "free drawing of a face-mode drawbox";
 
 /// The start of the notice about free particles that overlap another block's.
 const OVERLAP_NOTICE: &str = "free drawing: particles overlap";
@@ -929,14 +922,8 @@ fn box_surfaces(
             let (lo, hi) = world_box(&st.matrix, geom);
             let (lo, hi) = boxes::layer_bounds(fill, lo, hi, v * dp);
             surface::box_corners(lo, hi)
-        } else if v == 0.0 {
-            std::array::from_fn(|n| {
-                st.matrix.apply(std::array::from_fn(|a| {
-                    geom.point[a] + if n >> a & 1 == 1 { geom.size[a] } else { 0.0 }
-                }))
-            })
         } else {
-            return Err("<layers> under a rotation is not implemented".into());
+            rotated_layer_corners(&st.matrix, fill, geom, v * dp)
         };
         let polys = surface::box_polygons(&corners, fill);
         out.push(surface_of(st, &polys));
@@ -1165,6 +1152,33 @@ fn region_box(p: &Painter<'_>, st: &State, geom: &BoxGeom) -> Result<[Span; 3], 
     }
     let (lo, hi) = world_box(&st.matrix, geom);
     Ok(fill::box_span(p, lo, hi, st.boxlimit))
+}
+
+/// The world corners (corner n takes the high bound on axis a when bit a of n is set) of a
+/// box's layer at world offset `d` under any matrix `m`: the layer is taken in the box's own
+/// coordinates ([`boxes::layer_bounds_by_axis`], `d` over `m`'s scale along each axis, so a
+/// pure rotation moves each drawn face `d` along its normal), then transformed.
+fn rotated_layer_corners(
+    m: &Affine,
+    fill: crate::case::commands::BoxFill,
+    g: &BoxGeom,
+    d: f64,
+) -> [Xyz; 8] {
+    let far: Xyz = std::array::from_fn(|k| g.point[k] + g.size[k]);
+    let lo: Xyz = std::array::from_fn(|k| g.point[k].min(far[k]));
+    let hi: Xyz = std::array::from_fn(|k| g.point[k].max(far[k]));
+    let scale: Xyz = std::array::from_fn(|k| (0..3).map(|r| m.0[r][k].powi(2)).sum::<f64>().sqrt());
+    let local: Xyz = std::array::from_fn(|k| if scale[k] > 0.0 { d / scale[k] } else { 0.0 });
+    let (lo, hi) = boxes::layer_bounds_by_axis(fill, lo, hi, local);
+    std::array::from_fn(|n| {
+        m.apply(std::array::from_fn(|a| {
+            if n >> a & 1 == 1 {
+                hi[a]
+            } else {
+                lo[a]
+            }
+        }))
+    })
 }
 
 /// The world bounds of a box under an axis-aligned matrix.

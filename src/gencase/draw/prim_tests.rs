@@ -478,3 +478,54 @@ fn redraw_without_mk_repaints_void_nodes_too() {
     run(&mut l, &p).unwrap();
     assert_eq!(count(&l, NodeType::Bound, 3), l.len());
 }
+
+/// A rotated box with `<layers vdp="0,1,2">` paints the union of the rotated boxes whose drawn
+/// faces are moved out by 0, 1 and 2 dp (the faces not drawn keep their bounds), each drawn
+/// alone; under a scale, the offsets stay v·dp in world units.
+#[test]
+fn rotated_box_layers_are_the_boxes_with_faces_moved_out() {
+    let open = BoxFill {
+        solid: false,
+        faces: Faces::BOTTOM | Faces::LEFT | Faces::RIGHT | Faces::FRONT | Faces::BACK,
+    };
+    let frame = |scale: f64| {
+        vec![
+            Command::SetDrawMode(DrawMode::Full),
+            Command::SetMkBound(1),
+            Command::Move([1.5, 1.5, 1.5]),
+            Command::Rotate {
+                ang: 30.0,
+                axis: [0.2, 1.0, 0.3],
+            },
+            Command::Scale([scale, 1.0, 1.0]),
+        ]
+    };
+    for scale in [1.0, 2.0] {
+        let (p, size) = ([-0.4 / scale, -0.3, -0.5], [0.8 / scale, 0.6, 0.7]);
+        let mut cmds = frame(scale);
+        cmds.push(Command::DrawBox {
+            fill: open,
+            geom: BoxGeom { point: p, size },
+            layers: [0.0, 1.0, 2.0]
+                .map(|vdp| Layer { vdp, star: false })
+                .to_vec(),
+        });
+        let mut layered = lattice([0.0; 3], [3.05; 3], 0.1);
+        run(&mut layered, &prog(cmds)).unwrap();
+        let mut cmds = frame(scale);
+        for v in [0.0, 1.0, 2.0] {
+            // The layer by hand, in the box's own coordinates: x offsets scaled back.
+            let d = [0.1 * v / scale, 0.1 * v, 0.1 * v];
+            cmds.push(bx(
+                open,
+                [p[0] - d[0], p[1] - d[1], p[2] - d[2]],
+                [size[0] + 2.0 * d[0], size[1] + 2.0 * d[1], size[2] + d[2]],
+            ));
+        }
+        let mut by_hand = lattice([0.0; 3], [3.05; 3], 0.1);
+        run(&mut by_hand, &prog(cmds)).unwrap();
+        let nodes = nodes_of(&layered, NodeType::Bound);
+        assert!(nodes.len() > 1000, "scale {scale}: {} nodes", nodes.len());
+        assert_eq!(nodes, nodes_of(&by_hand, NodeType::Bound), "scale {scale}");
+    }
+}

@@ -686,14 +686,19 @@ fn free_drawing_of_other_primitives_is_refused_naming_the_command() {
         solid: false,
         faces: Faces::ALL,
     };
+    // A rotated face box.
     let p = prog(vec![
         Command::SetFrDrawMode(true),
         Command::SetMkBound(0),
+        Command::Rotate {
+            ang: 20.0,
+            axis: [0.0, 0.0, 1.0],
+        },
         bx(faces, [0.1; 3], [0.5; 3]),
     ]);
     let e = run(&mut l, &p).unwrap_err().to_string();
     assert!(
-        e.contains("drawbox") && e.contains("line 3") && e.contains("free drawing"),
+        e.contains("drawbox") && e.contains("line 4") && e.contains("under a rotation"),
         "{e}"
     );
     // A sphere too.
