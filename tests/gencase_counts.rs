@@ -463,3 +463,63 @@ fn free_face_box_with_layers_draws_the_tank_walls() {
         assert_eq!(block(BlockKind::Floating, mk).len(), 5 * 10, "beam mk {mk}");
     }
 }
+
+/// CaseFrSphere (a free full-mode sphere of radius 10 dp; the corpus holds GenCase v5.0's
+/// processed file, its count 5121 and no positions): deltasph's rule of shells of latitude
+/// rings (`gencase::draw::free`) gives 5051, 1.4% fewer, which the test bounds at 2%. Every
+/// particle lies on one of the ⌈R/dp⌉ shells R·(1 − k/K) or at the centre, no two closer than
+/// half a dp, and each shell holds at least 90% of its area over dp², within 10% for the shells
+/// of radius 5 dp and more (the roundings up add about a point per ring, more on small shells).
+#[test]
+fn free_sphere_is_shells_of_rings_near_gencase_count() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let file = shared.join("compat-corpus/dualsphysics/CaseFrSphere/CaseFrSphere.xml");
+    let c = case::load(&file, &LoadOptions::default()).case.unwrap();
+    let gencase_np = c.processed.as_ref().expect("a processed file").np as f64;
+    let g = gencase::generate(&c, &GenOptions::default()).expect("CaseFrSphere generates");
+    let n = g.particles.len() as f64;
+    eprintln!("free sphere: {n} particles, GenCase {gencase_np}");
+    assert!(
+        (n / gencase_np - 1.0).abs() < 0.02,
+        "{n} against {gencase_np}"
+    );
+    let (centre, r, dp) = ([0.0, 0.0, 5.0], 5.0, 0.5);
+    let k = 10;
+    let mut per_shell = vec![0usize; k + 1];
+    for p in &g.particles {
+        let d = (0..3)
+            .map(|a| (p.pos[a] - centre[a]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let shell = (0..k)
+            .find(|&i| (d - r * (1.0 - i as f64 / k as f64)).abs() < 1e-9)
+            .unwrap_or(k);
+        assert!(shell < k || d < 1e-9, "a particle {d} m from the centre");
+        per_shell[shell] += 1;
+    }
+    assert_eq!(per_shell[k], 1, "the centre");
+    for (i, &count) in per_shell[..k].iter().enumerate() {
+        let ri = r * (1.0 - i as f64 / k as f64);
+        let area = 4.0 * std::f64::consts::PI * ri * ri / (dp * dp);
+        let ratio = count as f64 / area;
+        eprintln!("shell {i} (r = {ri}): {count} particles, area/dp² {area:.0}");
+        assert!(ratio > 0.9, "shell {i}: {count} for {area:.0}");
+        assert!(
+            ri < 5.0 * dp || ratio < 1.1,
+            "shell {i}: {count} for {area:.0}"
+        );
+    }
+    let pts: Vec<[f64; 3]> = g.particles.iter().map(|p| p.pos).collect();
+    let closest = pts
+        .iter()
+        .enumerate()
+        .flat_map(|(i, a)| {
+            pts[i + 1..]
+                .iter()
+                .map(move |b| (0..3).map(|x| (a[x] - b[x]).powi(2)).sum::<f64>().sqrt())
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(closest > 0.5 * dp, "two particles {closest} m apart");
+}

@@ -53,6 +53,9 @@
 //! as GenCase's template uses these commands in free mode without a reference output). In 2D
 //! they must lie in the case's plane.
 //!
+//! An unmasked `drawsphere` is shells of latitude rings ([`sphere`], deltasph's rule: GenCase's
+//! CaseFrSphere count is not reproduced, 5051 against 5121).
+//!
 //! Other primitives, rotated boxes, solid boxes with `<layers>` outside face mode and closed
 //! extrusions are refused by [`points`] with the reason (the caller reports it as not
 //! implemented).
@@ -103,6 +106,12 @@ pub(super) fn points(
             extrude,
             ..
         } => extrusion(lat, m, points, *extrude, vdps)?,
+        Command::DrawSphere {
+            radius,
+            center,
+            mask: 0,
+            ..
+        } => sphere(lat, m, *radius, *center, vdps, mode)?,
         Command::DrawPoint(x) => on_plane(lat, vec![m.apply(*x)])?,
         Command::DrawPoints(v) => on_plane(lat, v.iter().map(|&x| m.apply(x)).collect())?,
         Command::DrawLine(v) => {
@@ -191,6 +200,100 @@ fn triangle(v: &[Xyz; 3], dp: f64) -> Vec<Xyz> {
         }
     }
     out
+}
+
+/// The free particles of an unmasked drawsphere of radius R (deltasph's rule; no GenCase
+/// reference holds a free sphere's positions, see below):
+/// - in 3D, face mode: one shell per layer, radius R + v·dp; full mode: K = ⌈R/dp⌉ shells of
+///   radii R·(1 − k/K), k = 0 … K − 1 (as the free disc's rings), and the centre;
+/// - a shell of radius r is ⌈πr/dp⌉ even steps of latitude from pole to pole, each latitude a
+///   ring of ⌈2π r sin θ/dp⌉ points (a pole one point), as the free cylinder's rings;
+/// - in 2D the sphere is cut by the case's plane: the circle's disc ([`disc`]'s rings, full
+///   mode) or its ring per layer (face mode).
+///
+/// GenCase v5.0's processed CaseFrSphere (R = 10 dp, full mode) counts 5121 particles; this
+/// rule gives 5051 (1.4% fewer). No combination of shell, latitude and ring roundings tried
+/// gives 5121, and without positions the distribution cannot be identified.
+fn sphere(
+    lat: &Lattice,
+    m: &Affine,
+    radius: f64,
+    center: Xyz,
+    vdps: &[f64],
+    mode: DrawMode,
+) -> Result<Vec<Xyz>, String> {
+    let scales: Vec<f64> = (0..3)
+        .map(|c| (0..3).map(|r| m.0[r][c].powi(2)).sum::<f64>().sqrt())
+        .collect();
+    if scales
+        .iter()
+        .any(|s| (s - scales[0]).abs() > 1e-9 * scales[0])
+    {
+        return Err(
+            "free drawing of a drawsphere under a non-uniform scale is not implemented".into(),
+        );
+    }
+    let c = m.apply(center);
+    let r0 = radius * scales[0];
+    let dp = lat.dp;
+    let radii: Vec<f64> = match mode {
+        DrawMode::Face => vdps
+            .iter()
+            .map(|v| r0 + v * dp)
+            .filter(|&r| r > 0.0)
+            .collect(),
+        DrawMode::Full if vdps == [0.0] => {
+            let k = ((r0 / dp - 1e-9).ceil() as usize).max(1);
+            (0..k).map(|i| r0 * (1.0 - i as f64 / k as f64)).collect()
+        }
+        _ => {
+            return Err(
+                "free drawing of a drawsphere is implemented in face mode (with <layers>) and \
+                 in full mode without <layers> only"
+                    .into(),
+            )
+        }
+    };
+    let mut out = Vec::new();
+    let ring = |out: &mut Vec<Xyz>, centre: Xyz, r: f64, y: Option<f64>| {
+        let n = ((std::f64::consts::TAU * r / dp - 1e-9).ceil() as usize).max(1);
+        for i in 0..n {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            out.push(match y {
+                Some(y) => [centre[0] + r * t.cos(), y, centre[2] + r * t.sin()],
+                None => [centre[0] + r * t.cos(), centre[1] + r * t.sin(), centre[2]],
+            });
+        }
+    };
+    if lat.data2d {
+        let y = lat.origin[1];
+        for r in radii {
+            let rho2 = r * r - (y - c[1]).powi(2);
+            if rho2 > 0.0 {
+                ring(&mut out, c, rho2.sqrt(), Some(y));
+            }
+        }
+        if mode == DrawMode::Full && (y - c[1]).abs() < 1e-9 * dp {
+            out.push([c[0], y, c[2]]);
+        }
+        return Ok(out);
+    }
+    for &r in &radii {
+        let rows = ((std::f64::consts::PI * r / dp - 1e-9).ceil() as usize).max(1);
+        for j in 0..=rows {
+            let th = std::f64::consts::PI * j as f64 / rows as f64;
+            let z = c[2] + r * th.cos();
+            if j == 0 || j == rows {
+                out.push([c[0], c[1], z]);
+            } else {
+                ring(&mut out, [c[0], c[1], z], r * th.sin(), None);
+            }
+        }
+    }
+    if mode == DrawMode::Full {
+        out.push(c);
+    }
+    Ok(out)
 }
 
 /// The free particles of a drawcylinder: a 2D full-mode disc without `<layers>` ([`disc`]), a
@@ -705,6 +808,12 @@ pub(super) fn own_rule(c: &Command, mode: DrawMode) -> Option<&'static str> {
              draws one): per layer, the drawn faces of the box's layer bounds as a grid of \
              ⌊L/dp + ½⌋ even intervals per edge, a point shared by two faces once",
         ),
+        Command::DrawSphere { .. } => Some(
+            "free drawing of a drawsphere follows deltasph's rule (GenCase's positions are not \
+             known, and its CaseFrSphere count is 1.4% above this rule's): shells of latitude \
+             rings ⌈πr/dp⌉ steps apart, rings of ⌈2π r sin θ/dp⌉ points; full mode ⌈R/dp⌉ \
+             shells and the centre",
+        ),
         Command::DrawQuadri(_) => Some(
             "free drawing of a drawquadri follows deltasph's rule (no GenCase reference draws \
              one): the bilinear grid of ⌊L/dp + ½⌋ even intervals along its first two sides",
@@ -970,6 +1079,39 @@ mod tests {
         let c = Command::DrawLine([[0.0; 3], [0.5, 0.5, 0.0]]);
         let err = points(&flat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).unwrap_err();
         assert!(err.contains("off the 2D case's plane y = 0"), "{err}");
+    }
+
+    #[test]
+    fn face_sphere_layers_are_shells_and_a_2d_sphere_is_its_disc() {
+        let lat = lattice([-1.0; 3], [1.0; 3], 0.1);
+        let c = Command::DrawSphere {
+            radius: 0.4,
+            center: [0.0; 3],
+            mask: 0,
+            layers: Vec::new(),
+        };
+        let pts = points(&lat, &Affine::IDENTITY, &c, &[0.0, 1.0], DrawMode::Face).unwrap();
+        let r = |p: &Xyz| norm(*p);
+        let inner = pts.iter().filter(|p| (r(p) - 0.4).abs() < 1e-12).count();
+        let outer = pts.iter().filter(|p| (r(p) - 0.5).abs() < 1e-12).count();
+        assert_eq!(inner + outer, pts.len());
+        // ⌈π r/dp⌉ latitude steps: 13 and 16, so 12 and 15 rings and the two poles.
+        assert!(inner > 12 + 2 && outer > inner);
+        let def = crate::case::Definition {
+            dp: 0.1,
+            pointref: None,
+            pointmin: [-1.0, 0.0, -1.0],
+            pointmax: [1.0, 0.0, 1.0],
+            data2d: true,
+            data2dposy: 0.0,
+        };
+        let flat = Lattice::new(&def, 1 << 30).unwrap();
+        let full = points(&flat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).unwrap();
+        let mut disc_pts =
+            disc(&flat, &Affine::IDENTITY, 0.4, &[[0.0; 3], [0.0, 1.0, 0.0]]).unwrap();
+        disc_pts.push([0.0; 3]);
+        assert_eq!(full.len(), disc_pts.len());
+        assert!(full.iter().all(|p| p[1] == 0.0 && r(p) <= 0.4 + 1e-12));
     }
 
     #[test]

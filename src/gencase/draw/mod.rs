@@ -718,6 +718,7 @@ fn free_draw(
         | C::DrawLines(_)
         | C::DrawTriangle(_)
         | C::DrawQuadri(_) => (&Vec::new(), primitive_surfaces(st, &at.command)),
+        C::DrawSphere { layers, .. } => (layers, primitive_surfaces(st, &at.command)),
         _ => return Err(unimpl("not implemented for this command")),
     };
     let vdps = layer_offsets(layers).map_err(|w| unimpl(&w))?;

@@ -701,7 +701,7 @@ fn free_drawing_of_other_primitives_is_refused_naming_the_command() {
         e.contains("drawbox") && e.contains("line 4") && e.contains("under a rotation"),
         "{e}"
     );
-    // A sphere too.
+    // A sphere in the default (solid) draw mode.
     let p = prog(vec![
         Command::SetFrDrawMode(true),
         Command::SetMkBound(0),
