@@ -222,18 +222,20 @@ pub fn read_vtk_points(path: &Path) -> Result<Vec<Xyz>, MeshError> {
         source,
     })?;
     let mesh = vtk::parse(&bytes, path)?;
-    if let Some(i) = mesh
-        .vertices
-        .iter()
-        .position(|v| v.iter().any(|c| !c.is_finite()))
-    {
-        return Err(MeshError::parse(
+    check_finite(&mesh.vertices, path, "point")?;
+    Ok(mesh.vertices)
+}
+
+/// An error naming the first of `points` (each a `what` of `path`) with a non-finite coordinate.
+fn check_finite(points: &[Xyz], path: &Path, what: &str) -> Result<(), MeshError> {
+    match points.iter().position(|v| v.iter().any(|c| !c.is_finite())) {
+        Some(k) => Err(MeshError::parse(
             path,
             None,
-            format!("point {i} has a non-finite coordinate"),
-        ));
+            format!("{what} {k} has a non-finite coordinate"),
+        )),
+        None => Ok(()),
     }
-    Ok(mesh.vertices)
 }
 
 /// The format a file name suggests (`.stl`, `.obj`, `.ply`, `.vtk`), case-insensitive.
@@ -263,17 +265,7 @@ fn validate(mesh: &TriMesh, path: &Path) -> Result<(), MeshError> {
             format!("face {k} refers to vertex {t:?} but there are {n} vertices"),
         ));
     }
-    if let Some(k) = mesh
-        .vertices
-        .iter()
-        .position(|v| v.iter().any(|c| !c.is_finite()))
-    {
-        return Err(MeshError::parse(
-            path,
-            None,
-            format!("vertex {k} has a non-finite coordinate"),
-        ));
-    }
+    check_finite(&mesh.vertices, path, "vertex")?;
     Ok(())
 }
 

@@ -409,18 +409,7 @@ fn solid_box(
     let b = m.apply(std::array::from_fn(|k| geom.point[k] + geom.size[k]));
     let lo: Xyz = std::array::from_fn(|k| a[k].min(b[k]));
     let hi: Xyz = std::array::from_fn(|k| a[k].max(b[k]));
-    let axis = |k: usize| -> Vec<f64> {
-        if lat.data2d && k == 1 {
-            return vec![lat.origin[1]];
-        }
-        let len = hi[k] - lo[k];
-        if len == 0.0 {
-            return vec![lo[k]];
-        }
-        let n = intervals(len, lat.dp);
-        (0..=n).map(|i| lo[k] + len * i as f64 / n as f64).collect()
-    };
-    let (xs, ys, zs) = (axis(0), axis(1), axis(2));
+    let [xs, ys, zs] = box_grid(lat, lo, hi);
     let mut out = Vec::with_capacity(xs.len() * ys.len() * zs.len());
     for &x in &xs {
         for &y in &ys {
@@ -477,18 +466,7 @@ fn face_box(
         if (0..3).any(|k| h[k] < l[k]) {
             continue;
         }
-        let axis = |k: usize| -> Vec<f64> {
-            if lat.data2d && k == 1 {
-                return vec![lat.origin[1]];
-            }
-            let len = h[k] - l[k];
-            if len == 0.0 {
-                return vec![l[k]];
-            }
-            let n = intervals(len, lat.dp);
-            (0..=n).map(|i| l[k] + len * i as f64 / n as f64).collect()
-        };
-        let grid = [axis(0), axis(1), axis(2)];
+        let grid = box_grid(lat, l, h);
         // The drawn faces as (axis, index on it); a point lies on face f when its index on
         // f's axis is f's; it is put by the first drawn face it lies on.
         let drawn: Vec<(usize, usize)> = FACE_AXES
@@ -523,6 +501,23 @@ fn face_box(
         }
     }
     Ok(out)
+}
+
+/// The coordinates of the free grid of the box `lo..hi` along each axis: ⌊L/dp + ½⌋ even
+/// intervals (at least one), both ends included; one value on an axis of zero length, and the
+/// plane's y on the y axis of a 2D case.
+fn box_grid(lat: &Lattice, lo: Xyz, hi: Xyz) -> [Vec<f64>; 3] {
+    std::array::from_fn(|k| {
+        if lat.data2d && k == 1 {
+            return vec![lat.origin[1]];
+        }
+        let len = hi[k] - lo[k];
+        if len == 0.0 {
+            return vec![lo[k]];
+        }
+        let n = intervals(len, lat.dp);
+        (0..=n).map(|i| lo[k] + len * i as f64 / n as f64).collect()
+    })
 }
 
 /// The box axes with their low and high faces.
