@@ -873,6 +873,19 @@ mod tests {
         Lattice::new(&def, 1 << 30).unwrap()
     }
 
+    /// A 2D lattice (the plane y = 0) over −half … half in x and z.
+    fn lattice_2d(half: f64, dp: f64) -> Lattice {
+        let def = crate::case::Definition {
+            dp,
+            pointref: None,
+            pointmin: [-half, 0.0, -half],
+            pointmax: [half, 0.0, half],
+            data2d: true,
+            data2dposy: 0.0,
+        };
+        Lattice::new(&def, 1 << 30).unwrap()
+    }
+
     /// Whether no two points of `pts` are closer than `min`.
     fn all_apart(pts: &[Xyz], min: f64) -> bool {
         pts.iter()
@@ -993,15 +1006,7 @@ mod tests {
 
     #[test]
     fn face_box_in_2d_is_the_drawn_sides_of_its_rectangle() {
-        let def = crate::case::Definition {
-            dp: 0.1,
-            pointref: None,
-            pointmin: [-2.0, 0.0, -2.0],
-            pointmax: [2.0, 0.0, 2.0],
-            data2d: true,
-            data2dposy: 0.0,
-        };
-        let lat = Lattice::new(&def, 1 << 30).unwrap();
+        let lat = lattice_2d(2.0, 0.1);
         let sides = Faces::BOTTOM | Faces::TOP | Faces::LEFT | Faces::RIGHT;
         let c = face_box_command(sides, [0.0, -0.05, 0.0], [0.8, 0.1, 0.6]);
         let pts = points(&lat, &Affine::IDENTITY, &c, &[1.0, 2.0], DrawMode::Full).unwrap();
@@ -1062,15 +1067,7 @@ mod tests {
             .all(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] + p[1] <= 0.2 + 1e-12));
         assert!(all_apart(&tri, 0.2 / 3.0 - 1e-12));
         // In 2D, a free particle off the plane is an error naming it.
-        let def = crate::case::Definition {
-            dp: 0.1,
-            pointref: None,
-            pointmin: [-1.0, 0.0, -1.0],
-            pointmax: [1.0, 0.0, 1.0],
-            data2d: true,
-            data2dposy: 0.0,
-        };
-        let flat = Lattice::new(&def, 1 << 30).unwrap();
+        let flat = lattice_2d(1.0, 0.1);
         let c = Command::DrawLine([[0.0; 3], [0.5, 0.5, 0.0]]);
         let err = points(&flat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).unwrap_err();
         assert!(err.contains("off the 2D case's plane y = 0"), "{err}");
@@ -1092,15 +1089,7 @@ mod tests {
         assert_eq!(inner + outer, pts.len());
         // ⌈π r/dp⌉ latitude steps: 13 and 16, so 12 and 15 rings and the two poles.
         assert!(inner > 12 + 2 && outer > inner);
-        let def = crate::case::Definition {
-            dp: 0.1,
-            pointref: None,
-            pointmin: [-1.0, 0.0, -1.0],
-            pointmax: [1.0, 0.0, 1.0],
-            data2d: true,
-            data2dposy: 0.0,
-        };
-        let flat = Lattice::new(&def, 1 << 30).unwrap();
+        let flat = lattice_2d(1.0, 0.1);
         let full = points(&flat, &Affine::IDENTITY, &c, &[0.0], DrawMode::Full).unwrap();
         let mut disc_pts =
             disc(&flat, &Affine::IDENTITY, 0.4, &[[0.0; 3], [0.0, 1.0, 0.0]]).unwrap();
