@@ -492,24 +492,81 @@ fn the_corpus_bathymetry_cases_generate_with_the_bed_under_the_water() {
     }
 }
 
+/// `<grid file>`: the nodes of a 5 × 3 grid listed in any order (XYZ text) are the grid, heights
+/// exact; a node missing, a node twice, or `<zpoints>` beside it are errors naming the problem.
 #[test]
-fn unimplemented_inputs_say_so() {
-    let unimpl = |b: &Bathymetry| match bathymetry::build(b) {
-        Err(BathyError::Unimplemented(m)) => m,
-        other => panic!("expected an unimplemented error, got {other:?}"),
+fn a_grid_file_is_the_grid_itself() {
+    let dir = common::run::temp_dir("bathy-gridfile");
+    let height = |x: f64, y: f64| 0.1 * x * x - 0.3 * y;
+    let mut nodes: Vec<[f64; 2]> = Vec::new();
+    for j in 0..3 {
+        for i in 0..5 {
+            nodes.push([0.5 * i as f64, 0.25 * j as f64]);
+        }
+    }
+    nodes.reverse();
+    nodes.swap(2, 9);
+    let file = write_xyz(&dir, "grid.xyz", &nodes, height);
+    let mut b = Bathymetry {
+        grid: Some(BathyGrid {
+            file: Some(file.clone()),
+            ..Default::default()
+        }),
+        ..Default::default()
     };
-    let mut b = flat_bed("bathy-unimpl");
-    b.grid.as_mut().unwrap().expands = vec![Expand {
-        side: Side::YMax,
-        size: -2.0,
-        z: None,
+    let grid = bathymetry::build(&b).unwrap().grid;
+    assert!(close(&grid.xs, &[0.0, 0.5, 1.0, 1.5, 2.0]), "{:?}", grid.xs);
+    assert!(close(&grid.ys, &[0.0, 0.25, 0.5]), "{:?}", grid.ys);
+    for (j, &y) in grid.ys.iter().enumerate() {
+        for (i, &x) in grid.xs.iter().enumerate() {
+            assert!((grid.z[j * 5 + i] - height(x, y)).abs() < 1e-12);
+        }
+    }
+    let invalid = |b: &Bathymetry| match bathymetry::build(b) {
+        Err(BathyError::Invalid(m)) => m,
+        other => panic!("expected an error, got {other:?}"),
+    };
+    let file = write_xyz(&dir, "gap.xyz", &nodes[1..], height);
+    b.grid.as_mut().unwrap().file = Some(file);
+    assert!(invalid(&b).contains("do not form a regular grid"));
+    let mut twice = nodes.clone();
+    twice[0] = twice[1];
+    let file = write_xyz(&dir, "twice.xyz", &twice, height);
+    b.grid.as_mut().unwrap().file = Some(file);
+    let m = invalid(&b);
+    assert!(m.contains("twice.xyz") && m.contains("given twice"), "{m}");
+    b.zpoints = flat_bed("bathy-gridfile-zp").zpoints;
+    assert!(invalid(&b).contains("takes no <zpoints>"));
+}
+
+/// A negative expand size crops: `<xmax size="-1.2"/>` on the 0 … 4 grid of dp 1 removes the
+/// lines x = 4 and x = 3 (closer than 1.2 to the edge), `<ymin size="-1">` the line y = 0 (the
+/// line y = 1, exactly 1 from the edge, stays); a crop that leaves one line, or one with a z,
+/// is an error.
+#[test]
+fn negative_expands_crop_the_grid() {
+    let crop = |side, size, z| Expand {
+        side,
+        size,
+        z,
         size2: None,
         z2: None,
-    }];
-    assert!(unimpl(&b).contains("negative size"));
-    let mut b = flat_bed("bathy-unimpl-grid");
-    b.grid.as_mut().unwrap().file = Some(PathBuf::from("grid.xyz"));
-    assert!(unimpl(&b).contains("<grid file>"));
+    };
+    let mut b = flat_bed("bathy-crop");
+    b.grid.as_mut().unwrap().expands =
+        vec![crop(Side::XMax, -1.2, None), crop(Side::YMin, -1.0, None)];
+    let grid = bathymetry::build(&b).unwrap().grid;
+    assert!(close(&grid.xs, &[0.0, 1.0, 2.0]), "{:?}", grid.xs);
+    assert!(close(&grid.ys, &[1.0, 2.0]), "{:?}", grid.ys);
+    assert_eq!(grid.z.len(), 3 * 2);
+    let invalid = |b: &Bathymetry| match bathymetry::build(b) {
+        Err(BathyError::Invalid(m)) => m,
+        other => panic!("expected an error, got {other:?}"),
+    };
+    b.grid.as_mut().unwrap().expands = vec![crop(Side::XMin, -3.5, None)];
+    assert!(invalid(&b).contains("fewer than two"));
+    b.grid.as_mut().unwrap().expands = vec![crop(Side::YMax, -1.0, Some(2.0))];
+    assert!(invalid(&b).contains("takes no z"));
 }
 
 /// A `<zpoints file>` in legacy VTK: the points of a bumpy survey saved as VTK (by

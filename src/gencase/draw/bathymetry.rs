@@ -37,7 +37,9 @@
 //!    linearly from the edge's height (per row or column) to `z` (flat when `z` is absent), then
 //!    a band of width `size2` from there to `z2` (flat when `z2` is absent). Band widths are cut
 //!    into intervals as in rule 4. The heights are in the frame of the transformed points,
-//!    before `<finalmove>`. A negative size is not implemented.
+//!    before `<finalmove>`. A negative `size` (the template's `<ymax size="-2"/>`) crops
+//!    instead: the node lines closer than |size| to that edge are removed (a `z` with it is an
+//!    error), and a `size2` band then grows from the new edge.
 //! 7. **Periodic ramps** (*choice*): `<periodicx|periodicy rampwidth flatwidth>` makes the two
 //!    ends of the grid along that axis equal: with `zt` the mean of the two end lines' heights,
 //!    a node at distance `d` from the nearer end gets `zt + w·(z − zt)`, `w = 0` for
@@ -53,7 +55,11 @@
 //!     (before `<finalmove>`, as the grid reads them) as `<Case>_Bathymetry<N>_Points.vtk`;
 //!     `savegrid` writes the final grid's cells (quads) as `<Case>_Bathymetry<N>_Grid.vtk`,
 //!     `N` counting the program's `drawbathymetry` commands from 1.
-//! 11. `<grid file>` (a grid given as points) is not implemented.
+//! 11. **Given grid** (*choice*): `<grid file>` (XYZ or VTK, as rule 1) lists the grid's nodes
+//!     themselves: their distinct x and y values must form a full rectangular grid, each node
+//!     once (else an error naming the file). No `<zpoints>` is read and nothing is resampled;
+//!     expansions, ramps and `finalmove` apply as above, their bands cut with `<grid dp>` or,
+//!     without it, the grid's smallest spacing.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -73,8 +79,6 @@ pub const NEIGHBOURS: usize = 8;
 pub enum BathyError {
     /// Bad input (a file, a line, an empty selection, a missing attribute).
     Invalid(String),
-    /// A feature deltasph does not implement.
-    Unimplemented(String),
 }
 
 /// A regular grid of heights: `z[j·nx + i]` is the height at `(xs[i], ys[j])`.
@@ -201,20 +205,38 @@ pub fn points_vtk(points: &[Xyz]) -> Vec<u8> {
 /// Builds the bathymetry of `b` (rules 1–8).
 pub fn build(b: &Bathymetry) -> Result<Built, BathyError> {
     let grid_def = b.grid.clone().unwrap_or_default();
-    if grid_def.file.is_some() {
-        return Err(BathyError::Unimplemented(
-            "<grid file> (a grid given as points) is not implemented".into(),
-        ));
-    }
-    let Some(zp) = &b.zpoints else {
-        return Err(BathyError::Invalid("<zpoints file> is required".into()));
+    let (points, mut grid, dp) = if let Some(file) = &grid_def.file {
+        if b.zpoints.is_some() || grid_def.initdomain.is_some() {
+            return Err(BathyError::Invalid(
+                "<grid file> gives the grid itself: it takes no <zpoints> and no <initdomain>"
+                    .into(),
+            ));
+        }
+        let points = read_points(file)?;
+        let grid = given_grid(file, &points)?;
+        let spacing = |v: &[f64]| {
+            v.windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(f64::INFINITY, f64::min)
+        };
+        let dp = grid_def
+            .dp
+            .filter(|d| *d > 0.0)
+            .unwrap_or(spacing(&grid.xs).min(spacing(&grid.ys)));
+        (points, grid, dp)
+    } else {
+        let Some(zp) = &b.zpoints else {
+            return Err(BathyError::Invalid(
+                "<zpoints file> or <grid file> is required".into(),
+            ));
+        };
+        let points = load_points(zp)?;
+        let dp = grid_def.dp.filter(|d| *d > 0.0).ok_or_else(|| {
+            BathyError::Invalid("<grid dp> is required and must be positive".into())
+        })?;
+        let grid = resample(&points, &grid_def, dp);
+        (points, grid, dp)
     };
-    let points = load_points(zp)?;
-    let dp = grid_def
-        .dp
-        .filter(|d| *d > 0.0)
-        .ok_or_else(|| BathyError::Invalid("<grid dp> is required and must be positive".into()))?;
-    let mut grid = resample(&points, &grid_def, dp);
     for e in &grid_def.expands {
         expand(&mut grid, e, dp)?;
     }
@@ -232,20 +254,67 @@ pub fn build(b: &Bathymetry) -> Result<Built, BathyError> {
     Ok(Built { points, grid })
 }
 
+/// The points of an XYZ text or (by its `.vtk` extension) a legacy VTK file (rule 1).
+fn read_points(file: &Path) -> Result<Vec<Xyz>, BathyError> {
+    if file
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("vtk"))
+    {
+        return crate::geometry::read_vtk_points(file)
+            .map_err(|e| BathyError::Invalid(e.to_string()));
+    }
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| BathyError::Invalid(format!("{}: {e}", file.display())))?;
+    parse_xyz(file, &text)
+}
+
+/// The grid a `<grid file>` gives node by node (rule 11): its points' distinct x and y values
+/// (within 1e-9 of the extent) must form a full rectangular grid, each node given once.
+fn given_grid(file: &Path, points: &[Xyz]) -> Result<Grid, BathyError> {
+    let fail = |m: String| BathyError::Invalid(format!("{}: <grid file>: {m}", file.display()));
+    if points.is_empty() {
+        return Err(fail("no point".into()));
+    }
+    let distinct = |a: usize| -> Vec<f64> {
+        let mut v: Vec<f64> = points.iter().map(|p| p[a]).collect();
+        v.sort_by(f64::total_cmp);
+        let tol = 1e-9 * (v[v.len() - 1] - v[0]).abs().max(1.0);
+        v.dedup_by(|b, a| (*b - *a).abs() <= tol);
+        v
+    };
+    let (xs, ys) = (distinct(0), distinct(1));
+    if xs.len() < 2 || ys.len() < 2 || xs.len() * ys.len() != points.len() {
+        return Err(fail(format!(
+            "{} points do not form a regular grid ({} distinct x by {} distinct y)",
+            points.len(),
+            xs.len(),
+            ys.len()
+        )));
+    }
+    let index = |v: &[f64], x: f64| {
+        let i = v.partition_point(|&a| a < x);
+        [i.saturating_sub(1), i.min(v.len() - 1)]
+            .into_iter()
+            .min_by(|&a, &b| (v[a] - x).abs().total_cmp(&(v[b] - x).abs()))
+            .unwrap_or(0)
+    };
+    let mut z = vec![f64::NAN; points.len()];
+    for p in points {
+        let k = index(&ys, p[1]) * xs.len() + index(&xs, p[0]);
+        if !z[k].is_nan() {
+            return Err(fail(format!(
+                "the node ({}, {}) is given twice",
+                p[0], p[1]
+            )));
+        }
+        z[k] = p[2];
+    }
+    Ok(Grid { xs, ys, z })
+}
+
 /// Reads, transforms and selects the points of `zp` (rules 1–3).
 fn load_points(zp: &ZPoints) -> Result<Vec<Xyz>, BathyError> {
-    let is_vtk = zp
-        .file
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("vtk"));
-    let mut points = if is_vtk {
-        crate::geometry::read_vtk_points(&zp.file)
-            .map_err(|e| BathyError::Invalid(e.to_string()))?
-    } else {
-        let text = std::fs::read_to_string(&zp.file)
-            .map_err(|e| BathyError::Invalid(format!("{}: {e}", zp.file.display())))?;
-        parse_xyz(&zp.file, &text)?
-    };
+    let mut points = read_points(&zp.file)?;
     transform_points(&mut points, &zp.transforms);
     if let Some(r) = &zp.selection {
         points.retain(|p| inside(r, p));
@@ -343,15 +412,55 @@ fn expand(grid: &mut Grid, e: &Expand, dp: f64) -> Result<(), BathyError> {
     for (size, z) in bands {
         let Some(size) = size else { continue };
         if size < 0.0 {
-            return Err(BathyError::Unimplemented(format!(
-                "<expands> {:?} size=\"{size}\": a negative size is not implemented",
-                e.side
-            )));
-        }
-        if size > 0.0 {
+            if z.is_some() {
+                return Err(BathyError::Invalid(format!(
+                    "<expands> {:?} size=\"{size}\": a negative size crops the grid and takes no z",
+                    e.side
+                )));
+            }
+            crop(grid, e.side, -size)?;
+        } else if size > 0.0 {
             band(grid, e.side, size, z, dp);
         }
     }
+    Ok(())
+}
+
+/// Removes the node lines of `side` closer than `size` to its edge (rule 6's negative sizes),
+/// keeping at least two lines.
+fn crop(grid: &mut Grid, side: Side, size: f64) -> Result<(), BathyError> {
+    let along_y = matches!(side, Side::YMin | Side::YMax);
+    let at_max = matches!(side, Side::XMax | Side::YMax);
+    let mut g = if along_y {
+        grid.transposed()
+    } else {
+        grid.clone()
+    };
+    let nx = g.xs.len();
+    let tol = 1e-9 * size.max(1.0);
+    let keep: Vec<bool> = if at_max {
+        let limit = g.xs[nx - 1] - size;
+        g.xs.iter().map(|&x| x <= limit + tol).collect()
+    } else {
+        let limit = g.xs[0] + size;
+        g.xs.iter().map(|&x| x >= limit - tol).collect()
+    };
+    if keep.iter().filter(|&&k| k).count() < 2 {
+        return Err(BathyError::Invalid(format!(
+            "<expands> {side:?} size=\"-{size}\": the crop leaves fewer than two node lines"
+        )));
+    }
+    g.xs =
+        g.xs.iter()
+            .zip(&keep)
+            .filter(|p| *p.1)
+            .map(|p| *p.0)
+            .collect();
+    g.z =
+        g.z.chunks(nx)
+            .flat_map(|row| row.iter().zip(&keep).filter(|p| *p.1).map(|p| *p.0))
+            .collect();
+    *grid = if along_y { g.transposed() } else { g };
     Ok(())
 }
 

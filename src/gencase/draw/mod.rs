@@ -570,14 +570,14 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 }
             }
             C::DrawBathymetry(b) => {
-                let built = bathymetry::build(b).map_err(|e| match e {
-                    bathymetry::BathyError::Invalid(m) => GenError::Invalid {
-                        pos: at.pos,
-                        path: at.path.clone(),
-                        message: format!("drawbathymetry: {m}"),
-                    },
-                    bathymetry::BathyError::Unimplemented(why) => unimpl(&why),
-                })?;
+                let built =
+                    bathymetry::build(b).map_err(|bathymetry::BathyError::Invalid(m)| {
+                        GenError::Invalid {
+                            pos: at.pos,
+                            path: at.path.clone(),
+                            message: format!("drawbathymetry: {m}"),
+                        }
+                    })?;
                 let mesh = built.grid.mesh(&st.matrix);
                 if st.drawshapes {
                     record(
