@@ -18,4 +18,32 @@ fi
 
 cargo fmt --check
 cargo clippy --all-targets --locked -- -D warnings
-cargo test --locked
+
+# Every test binary, as `cargo test` runs them, but several at a time (one per core, at most
+# four): most binaries are single-threaded, so running them one by one leaves cores idle. The
+# longest run first; each binary's output is printed whole when it ends, and any failure fails
+# the script. Set DELTASPH_TEST_JOBS=1 to run them one by one.
+cargo test --locked --no-run
+mapfile -t bins < <(cargo test --locked --no-run --message-format=json 2>/dev/null |
+    grep -o '"executable":"[^"]*"' | sed 's/"executable":"\(.*\)"/\1/')
+longest=(solver_spheric10_sloshing solver_reference_dambreak solver_sloshing_mode
+    solver_accinput solver_hydrostatic solver_shifting_adv gpu_vs_cpu)
+ordered=()
+for name in "${longest[@]}"; do
+    for b in "${bins[@]}"; do
+        [[ "$(basename "$b")" == "$name"-* ]] && ordered+=("$b")
+    done
+done
+for b in "${bins[@]}"; do
+    [[ " ${ordered[*]} " == *" $b "* ]] || ordered+=("$b")
+done
+jobs="${DELTASPH_TEST_JOBS:-$(nproc)}"
+if [ "$jobs" -gt 4 ]; then jobs=4; fi
+echo "running ${#ordered[@]} test binaries, $jobs at a time"
+printf '%s\0' "${ordered[@]}" | xargs -0 -P "$jobs" -I{} bash -c '
+    log=$(mktemp)
+    if "$1" >"$log" 2>&1; then status=0; else status=1; fi
+    echo "     Running $(basename "$1")"; cat "$log"; rm -f "$log"
+    [ "$status" -eq 0 ] || echo "FAILED: $(basename "$1")"
+    exit "$status"' _ {}
+cargo test --locked --doc
