@@ -24,8 +24,11 @@ cargo clippy --all-targets --locked -- -D warnings
 # longest run first; each binary's output is printed whole when it ends, and any failure fails
 # the script. Set DELTASPH_TEST_JOBS=1 to run them one by one.
 cargo test --locked --no-run
+# The test harnesses only: the artifacts built with the test profile flag (not the CLI binary
+# the integration tests call).
 mapfile -t bins < <(cargo test --locked --no-run --message-format=json 2>/dev/null |
-    grep -o '"executable":"[^"]*"' | sed 's/"executable":"\(.*\)"/\1/')
+    grep '"profile":{[^}]*"test":true' | grep -o '"executable":"[^"]*"' |
+    sed 's/"executable":"\(.*\)"/\1/')
 longest=(solver_spheric10_sloshing solver_reference_dambreak solver_sloshing_mode
     solver_accinput solver_hydrostatic solver_shifting_adv gpu_vs_cpu)
 ordered=()

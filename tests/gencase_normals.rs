@@ -306,18 +306,18 @@ fn missing_geometry_file_is_named() {
 fn unimplemented_shape_is_named_when_its_file_is_needed() {
     let normals = r#"      <distanceh value="2" />
       <geometryfile file="[CaseName]_hdp_Actual.vtk" />"#;
-    // A free-drawn box with <layers> under a rotation records no shape.
+    // A free-drawn face-mode sphere with <layers> draws its particles but records no shape.
     let shape = r#"          <setfrdrawmode auto="true" />
-          <rotate ang="10" x="0" y="1" z="0" />
-          <drawbox><boxfill>solid</boxfill><point x="0.1" y="-0.1" z="0.1" /><size x="0.1" y="0.2" z="0.1" /><layers vdp="0,1" /></drawbox>
-          <matrixreset />
+          <setdrawmode mode="face" />
+          <drawsphere radius="0.05"><point x="0.15" y="0" z="0.15" /><layers vdp="0,1" /></drawsphere>
+          <setdrawmode mode="full" />
           <setfrdrawmode auto="false" />"#;
     let xml = tank_with_normals(normals, shape);
-    let (_, g, _, w) = generate_xml("normals-frbox", "TankFrBox", &xml);
+    let (_, g, _, w) = generate_xml("normals-frsphere", "TankFrSphere", &xml);
     assert!(g.shape_files[0].surfaces.is_err());
     let e = w.unwrap_err();
     assert!(
-        e.contains("TankFrBox_hdp_Actual.vtk") && e.contains("drawbox"),
+        e.contains("TankFrSphere_hdp_Actual.vtk") && e.contains("drawsphere"),
         "{e}"
     );
 }
