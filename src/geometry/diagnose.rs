@@ -98,7 +98,9 @@ impl MeshReport {
 /// Maps each vertex to its representative (the first vertex within `tol`, grid-hashed) and
 /// returns the map and the number of representatives.
 fn weld_map(vertices: &[[f64; 3]], tol: f64) -> (Vec<u32>, usize) {
-    let cell = if tol > 0.0 { tol } else { f64::MIN_POSITIVE };
+    // With no tolerance only identical points weld: any cell size keeps them together, and a
+    // tiny one would overflow the keys.
+    let cell = if tol > 0.0 { tol } else { 1.0 };
     let key = |v: &[f64; 3]| v.map(|c| (c / cell).floor() as i64);
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut rep = Vec::with_capacity(vertices.len());

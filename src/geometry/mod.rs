@@ -32,6 +32,7 @@ pub use diagnose::{
 pub use inside::{InsideMethod, InsideTest};
 pub use primitives::{closest_point_on_triangle, triangle_aabb_overlap};
 pub use transform::{apply_transforms, import_mesh, MeshImport, UpAxis};
+pub use vtk::{CellKind, VtkCells};
 
 /// A point or vector `[x, y, z]`.
 pub type Xyz = [f64; 3];
@@ -217,13 +218,32 @@ pub fn parse_mesh(bytes: &[u8], format: MeshFormat, path: &Path) -> Result<TriMe
 /// The points of a legacy VTK polydata file (its `POINTS`; cells are read and ignored): a
 /// point cloud such as a bathymetry survey. A non-finite coordinate is an error naming the point.
 pub fn read_vtk_points(path: &Path) -> Result<Vec<Xyz>, MeshError> {
+    Ok(read_vtk_cells(path)?.points)
+}
+
+/// The points and the cells (with their kinds) of a legacy VTK polydata file; a non-finite
+/// coordinate or a cell naming a missing point is an error.
+pub fn read_vtk_cells(path: &Path) -> Result<VtkCells, MeshError> {
     let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let mesh = vtk::parse(&bytes, path)?;
-    check_finite(&mesh.vertices, path, "point")?;
-    Ok(mesh.vertices)
+    let cells = vtk::parse_cells(&bytes, path)?;
+    check_finite(&cells.points, path, "point")?;
+    let n = cells.points.len();
+    if let Some((k, _)) = cells
+        .cells
+        .iter()
+        .enumerate()
+        .find(|(_, (_, c))| c.iter().any(|&i| i as usize >= n))
+    {
+        return Err(MeshError::parse(
+            path,
+            None,
+            format!("cell {k} refers to a point beyond the {n} points"),
+        ));
+    }
+    Ok(cells)
 }
 
 /// An error naming the first of `points` (each a `what` of `path`) with a non-finite coordinate.

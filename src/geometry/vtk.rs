@@ -1,7 +1,8 @@
 //! Legacy VTK polydata, `ASCII` and `BINARY` (big-endian), as written by DualSPHysics and
 //! ParaView: `POINTS` and the `POLYGONS` and `TRIANGLE_STRIPS` cells, in the classic layout
 //! (`n size` then `count i0 i1 …` per cell) and the 5.1 layout (`OFFSETS` + `CONNECTIVITY`).
-//! `VERTICES` and `LINES` are skipped; reading stops at `POINT_DATA`/`CELL_DATA`.
+//! As a mesh, `VERTICES` and `LINES` are skipped; [`VtkCells`] keeps every cell with its kind
+//! (for `<polyselec>`). Reading stops at `POINT_DATA`/`CELL_DATA`.
 
 use std::path::Path;
 
@@ -105,7 +106,59 @@ fn count(word: Option<&&str>) -> Result<usize, String> {
         .ok_or_else(|| "bad or missing count".to_string())
 }
 
+/// The kind of a legacy VTK polydata cell (what DualSPHysics' `<polyselec>` selects).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CellKind {
+    /// A `VERTICES` cell: points.
+    Vertices,
+    /// A `LINES` cell: a polyline.
+    Lines,
+    /// A `POLYGONS` cell of three corners.
+    Triangle,
+    /// A `POLYGONS` cell of four corners.
+    Quad,
+    /// A `POLYGONS` cell of five corners or more.
+    OtherPolygon,
+    /// A `TRIANGLE_STRIPS` cell.
+    Strip,
+}
+
+/// The points of a legacy VTK polydata file and its cells, each with its kind, in file order.
+#[derive(Debug, Clone, Default)]
+pub struct VtkCells {
+    /// Point positions.
+    pub points: Vec<[f64; 3]>,
+    /// Cells as indices into `points`.
+    pub cells: Vec<(CellKind, Vec<u32>)>,
+}
+
+impl VtkCells {
+    /// The triangles of the surface cells whose kind `keep` accepts (polygons fanned, strips
+    /// alternated), over all the points.
+    pub fn surface(&self, keep: impl Fn(CellKind) -> bool) -> TriMesh {
+        let mut mesh = TriMesh {
+            vertices: self.points.clone(),
+            triangles: Vec::new(),
+        };
+        for (kind, c) in self.cells.iter().filter(|(k, _)| keep(*k)) {
+            match kind {
+                CellKind::Triangle | CellKind::Quad | CellKind::OtherPolygon => {
+                    super::fan(c, &mut mesh.triangles)
+                }
+                CellKind::Strip => strip(c, &mut mesh.triangles),
+                CellKind::Vertices | CellKind::Lines => {}
+            }
+        }
+        mesh
+    }
+}
+
 pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshError> {
+    Ok(parse_cells(bytes, path)?.surface(|_| true))
+}
+
+/// The points and cells of a legacy VTK polydata file (see the module comment).
+pub(super) fn parse_cells(bytes: &[u8], path: &Path) -> Result<VtkCells, MeshError> {
     let mut r = Reader {
         data: bytes,
         pos: 0,
@@ -141,7 +194,7 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshError> {
             format!("only POLYDATA is supported, found {ds:?}"),
         ));
     }
-    let mut mesh = TriMesh::default();
+    let mut mesh = VtkCells::default();
     while let Some(l) = r.line() {
         let at = r.line;
         let fail = |m: String| MeshError::parse(path, Some(at), format!("{l:?}: {m}"));
@@ -155,19 +208,23 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshError> {
                     for c in &mut v {
                         *c = r.number(ty).map_err(fail)?;
                     }
-                    mesh.vertices.push(v);
+                    mesh.points.push(v);
                 }
             }
             kw @ ("POLYGONS" | "TRIANGLE_STRIPS" | "VERTICES" | "LINES") => {
                 let n = count(w.get(1)).map_err(fail)?;
                 let size = count(w.get(2)).map_err(fail)?;
                 let cells = read_cells(&mut r, n, size).map_err(fail)?;
-                for c in &cells {
-                    match kw {
-                        "POLYGONS" => super::fan(c, &mut mesh.triangles),
-                        "TRIANGLE_STRIPS" => strip(c, &mut mesh.triangles),
-                        _ => {}
-                    }
+                for c in cells {
+                    let kind = match (kw, c.len()) {
+                        ("VERTICES", _) => CellKind::Vertices,
+                        ("LINES", _) => CellKind::Lines,
+                        ("TRIANGLE_STRIPS", _) => CellKind::Strip,
+                        (_, 3) => CellKind::Triangle,
+                        (_, 4) => CellKind::Quad,
+                        _ => CellKind::OtherPolygon,
+                    };
+                    mesh.cells.push((kind, c));
                 }
             }
             "METADATA" | "FIELD" => {

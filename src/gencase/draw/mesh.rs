@@ -51,12 +51,12 @@
 //! meshes: the pseudo-normal test misclassifies points of self-intersecting shells (two
 //! interpenetrating cubes in one file lose 280 of their 2446 nodes with it).
 
-use crate::case::commands::{DrawFile, DrawMode, FileTransform};
+use crate::case::commands::{DrawFile, DrawMode, FileTransform, PolySelect, Xyz};
 use crate::case::Case;
 use crate::diag::{Diagnostics, Level};
 use crate::geometry::{
     self, check_units, closest_point_on_triangle, drop_degenerate_faces, orient_consistently,
-    weld_vertices, Aabb, InsideMethod, InsideTest, MeshError, MeshReport, TriMesh,
+    weld_vertices, Aabb, CellKind, InsideMethod, InsideTest, MeshError, MeshReport, TriMesh,
 };
 
 use super::matrix::Affine;
@@ -97,19 +97,98 @@ pub(super) fn gencase_order(transforms: &[FileTransform]) -> Vec<FileTransform> 
 /// Reads the mesh of `f`, applies its transform children and then `matrix` (the program's
 /// current matrix), and repairs it (weld, drop degenerate faces, orient).
 pub fn load(f: &DrawFile, matrix: &Affine) -> Result<MeshFindings, MeshError> {
-    let import = geometry::MeshImport {
+    let mesh = geometry::read_mesh(&f.file, f.format)?;
+    Ok(prepare(f, matrix, mesh))
+}
+
+/// The unit scale and up axis `f` asks for on load.
+fn import_of(f: &DrawFile) -> geometry::MeshImport {
+    geometry::MeshImport {
         scale: f.import_scale,
         up: if f.import_y_up {
             geometry::UpAxis::Y
         } else {
             geometry::UpAxis::Z
         },
-    };
-    let mut mesh = geometry::import_mesh(&f.file, f.format, &import)?;
-    geometry::apply_transforms(&mut mesh, &gencase_order(&f.transforms));
+    }
+}
+
+/// Moves `mesh` (as read from `f`, before its import scale and up axis) into world
+/// coordinates: the import, the transform children, then `matrix`.
+pub fn to_world(f: &DrawFile, matrix: &Affine, mesh: &mut TriMesh) {
+    import_of(f).apply(mesh);
+    geometry::apply_transforms(mesh, &gencase_order(&f.transforms));
     for v in &mut mesh.vertices {
         *v = matrix.apply(*v);
     }
+}
+
+/// The surface cells `sel` selects of a VTK file (a `drawfilevtk` with `<polyselec>`), loaded
+/// and repaired as [`load`] does, with the selected vertices and lines in world coordinates:
+/// `triangles` takes 3-corner polygons and triangle strips, `quads` 4-corner polygons,
+/// `otherpolys` the others, `polygons` every polygon.
+pub fn load_selected(
+    f: &DrawFile,
+    matrix: &Affine,
+    sel: PolySelect,
+) -> Result<SelectedCells, MeshError> {
+    let cells = geometry::read_vtk_cells(&f.file)?;
+    let polygons = sel.contains(PolySelect::POLYGONS);
+    let surface = cells.surface(|k| match k {
+        CellKind::Triangle | CellKind::Strip => polygons || sel.contains(PolySelect::TRIANGLES),
+        CellKind::Quad => polygons || sel.contains(PolySelect::QUADS),
+        CellKind::OtherPolygon => polygons || sel.contains(PolySelect::OTHERPOLYS),
+        CellKind::Vertices | CellKind::Lines => false,
+    });
+    let findings = prepare(f, matrix, surface);
+    let mut world = TriMesh {
+        vertices: cells.points.clone(),
+        triangles: Vec::new(),
+    };
+    to_world(f, matrix, &mut world);
+    let pick = |kind: CellKind, on: bool| -> Vec<Vec<Xyz>> {
+        cells
+            .cells
+            .iter()
+            .filter(|(k, _)| on && *k == kind)
+            .map(|(_, c)| c.iter().map(|&i| world.vertices[i as usize]).collect())
+            .collect()
+    };
+    let points = pick(CellKind::Vertices, sel.contains(PolySelect::POINTS)).concat();
+    let lines = pick(CellKind::Lines, sel.contains(PolySelect::LINES));
+    Ok(SelectedCells {
+        surface: findings,
+        points,
+        lines,
+    })
+}
+
+/// What a `drawfilevtk` with `<polyselec>` draws ([`load_selected`]), in world coordinates.
+#[derive(Debug, Clone)]
+pub struct SelectedCells {
+    /// The selected polygons as a loaded mesh.
+    pub surface: MeshFindings,
+    /// The selected vertices.
+    pub points: Vec<Xyz>,
+    /// The selected lines, each a polyline.
+    pub lines: Vec<Vec<Xyz>>,
+}
+
+impl SelectedCells {
+    /// A whole mesh (no `<polyselec>`): its surface, no vertices or lines.
+    pub fn mesh(surface: MeshFindings) -> Self {
+        SelectedCells {
+            surface,
+            points: Vec::new(),
+            lines: Vec::new(),
+        }
+    }
+}
+
+/// Moves `mesh` (read from `f`) into world coordinates and repairs it (weld, drop degenerate
+/// faces, orient), noting each problem found.
+fn prepare(f: &DrawFile, matrix: &Affine, mut mesh: TriMesh) -> MeshFindings {
+    to_world(f, matrix, &mut mesh);
     let l = &matrix.0;
     let det = l[0][0] * (l[1][1] * l[2][2] - l[1][2] * l[2][1])
         - l[0][1] * (l[1][0] * l[2][2] - l[1][2] * l[2][0])
@@ -164,11 +243,11 @@ pub fn load(f: &DrawFile, matrix: &Affine) -> Result<MeshFindings, MeshError> {
             }
         ));
     }
-    Ok(MeshFindings {
+    MeshFindings {
         mesh,
         as_read,
         problems,
-    })
+    }
 }
 
 /// Draws `mesh` (world coordinates) with the painter's paint under `mode` (see the module

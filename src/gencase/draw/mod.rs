@@ -485,8 +485,10 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 redraw::redraw_near(&mut p, near, Some(region));
             }
             C::DrawFile(f) => {
-                if f.polyselec.is_some() {
-                    return Err(unimpl("<polyselec> is not implemented"));
+                if f.polyselec.is_some() && f.advanced {
+                    return Err(unimpl(
+                        "<polyselec> with advanced=\"true\" is not implemented",
+                    ));
                 }
                 let clip =
                     |t: &_| matches!(t, crate::case::commands::FileTransform::ClipDomain { .. });
@@ -494,7 +496,11 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                     return Err(unimpl("<clipdomain> is not implemented"));
                 }
                 if st.drawpoints || st.drawshapes {
-                    let loaded = mesh::load(f, &st.matrix).map_err(|e| GenError::Invalid {
+                    let cells = match f.polyselec {
+                        Some(sel) => mesh::load_selected(f, &st.matrix, sel),
+                        None => mesh::load(f, &st.matrix).map(mesh::SelectedCells::mesh),
+                    }
+                    .map_err(|e| GenError::Invalid {
                         pos: at.pos,
                         path: at.path.clone(),
                         message: format!(
@@ -502,6 +508,18 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                             command_name(&at.command)
                         ),
                     })?;
+                    let loaded = cells.surface;
+                    if st.drawpoints && !(cells.points.is_empty() && cells.lines.is_empty()) {
+                        // <polyselec>'s vertices and lines, drawn as drawpoints and drawlines.
+                        let mut p = painter(lat, st.mk.current, &st.mk, at)?;
+                        let mut cmds = vec![Command::DrawPoints(cells.points)];
+                        cmds.extend(cells.lines.into_iter().map(Command::DrawLines));
+                        for c in &cmds {
+                            let shape = shapes::of_command(p.lat, &Affine::IDENTITY, c)
+                                .map_err(|w| unimpl(&w))?;
+                            shapes::draw(&mut p, &shape, st.mode);
+                        }
+                    }
                     if st.drawshapes {
                         recorded.push(Recorded::Surface(mesh_surface(&st, &loaded.as_read)));
                     }

@@ -3,7 +3,7 @@
 
 use super::tests::{bx, count, lattice, prog, SOLID};
 use super::*;
-use crate::case::commands::{BoxFill, Faces, MkOverride, RedrawNear};
+use crate::case::commands::{BoxFill, Faces, MkOverride, PolySelect, RedrawNear};
 
 /// The nodes of type `t` (any mk), as node indices.
 fn nodes_of(l: &Lattice, t: NodeType) -> Vec<[usize; 3]> {
@@ -528,4 +528,81 @@ fn rotated_box_layers_are_the_boxes_with_faces_moved_out() {
         assert!(nodes.len() > 1000, "scale {scale}: {} nodes", nodes.len());
         assert_eq!(nodes, nodes_of(&by_hand, NodeType::Bound), "scale {scale}");
     }
+}
+
+/// `<polyselec>` on a VTK file holding a triangle, a quad and a pentagon (each in its own
+/// region of the plane z = 0.5), two vertices and a line: each keyword draws the nodes of its
+/// cells only, `polygons` the three polygons' together.
+#[test]
+fn polyselec_draws_the_selected_vtk_cells_only() {
+    let dir = std::env::temp_dir().join(format!("deltasph-polyselec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("cells.vtk");
+    std::fs::write(
+        &file,
+        "# vtk DataFile Version 3.0\ncells\nASCII\nDATASET POLYDATA\nPOINTS 15 float\n\
+         0.5 0.5 0.5  1.0 0.5 0.5  0.5 1.0 0.5\n\
+         1.5 0.5 0.5  2.0 0.5 0.5  2.0 1.0 0.5  1.5 1.0 0.5\n\
+         0.5 1.5 0.5  1.0 1.5 0.5  1.1 1.8 0.5  0.75 2.0 0.5  0.4 1.8 0.5\n\
+         2.5 2.5 2.5  2.5 2.5 2.0  1.5 1.5 1.5\n\
+         VERTICES 2 4\n1 12\n1 13\nLINES 1 3\n2 14 4\n\
+         POLYGONS 3 15\n3 0 1 2\n4 3 4 5 6\n5 7 8 9 10 11\n",
+    )
+    .unwrap();
+    let draw = |sel: PolySelect| {
+        let mut l = lattice([0.0; 3], [3.05; 3], 0.1);
+        let f = crate::case::commands::DrawFile {
+            format: crate::case::commands::MeshFormat::Vtk,
+            file: file.clone(),
+            autofill: false,
+            advanced: false,
+            reverse: false,
+            polyselec: Some(sel),
+            transforms: Vec::new(),
+            import_scale: 1.0,
+            import_y_up: false,
+        };
+        let cmds = vec![
+            Command::SetDrawMode(DrawMode::Full),
+            Command::SetMkBound(1),
+            Command::DrawFile(f),
+        ];
+        run(&mut l, &prog(cmds)).unwrap();
+        nodes_of(&l, NodeType::Bound)
+    };
+    let within = |n: &[usize; 3], x: (usize, usize), y: (usize, usize)| {
+        (x.0..=x.1).contains(&n[0]) && (y.0..=y.1).contains(&n[1]) && n[2] == 5
+    };
+    let tri = draw(PolySelect::TRIANGLES);
+    let quad = draw(PolySelect::QUADS);
+    let other = draw(PolySelect::OTHERPOLYS);
+    assert!(!tri.is_empty() && tri.iter().all(|n| within(n, (5, 10), (5, 10))));
+    assert!(!quad.is_empty() && quad.iter().all(|n| within(n, (15, 20), (5, 10))));
+    assert!(!other.is_empty() && other.iter().all(|n| within(n, (4, 11), (15, 20))));
+    let mut union: Vec<[usize; 3]> = [tri, quad, other].concat();
+    union.sort_unstable();
+    let mut all = draw(PolySelect::POLYGONS);
+    all.sort_unstable();
+    assert_eq!(all, union);
+    let mut points = draw(PolySelect::POINTS);
+    points.sort_unstable();
+    assert_eq!(points, vec![[25, 25, 20], [25, 25, 25]]);
+    // The line from (1.5, 1.5, 1.5) to (2, 0.5, 0.5): every node within 0.6 dp of it, its two
+    // end nodes among them, nothing on the plane of the polygons but its end.
+    let line = draw(PolySelect::LINES);
+    assert!(line.contains(&[15, 15, 15]) && line.contains(&[20, 5, 5]));
+    let off_line = |n: &[usize; 3]| {
+        let (a, b) = ([15.0, 15.0, 15.0], [20.0, 5.0, 5.0]);
+        let d: Vec<f64> = (0..3).map(|k| b[k] - a[k]).collect();
+        let t = (0..3).map(|k| (n[k] as f64 - a[k]) * d[k]).sum::<f64>()
+            / d.iter().map(|v| v * v).sum::<f64>();
+        let t = t.clamp(0.0, 1.0);
+        (0..3)
+            .map(|k| (n[k] as f64 - a[k] - t * d[k]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    assert!(line.iter().all(|n| off_line(n) <= 0.6 + 1e-9), "{line:?}");
+    assert!(line.iter().filter(|n| n[2] == 5).count() == 1);
+    let _ = std::fs::remove_dir_all(&dir);
 }
