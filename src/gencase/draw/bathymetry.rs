@@ -426,16 +426,23 @@ fn expand(grid: &mut Grid, e: &Expand, dp: f64) -> Result<(), BathyError> {
     Ok(())
 }
 
-/// Removes the node lines of `side` closer than `size` to its edge (rule 6's negative sizes),
-/// keeping at least two lines.
-fn crop(grid: &mut Grid, side: Side, size: f64) -> Result<(), BathyError> {
+/// The grid with `side`'s axis as x (transposed for the y sides), whether it was transposed,
+/// and whether `side` is the high end of its axis.
+fn side_frame(grid: &Grid, side: Side) -> (Grid, bool, bool) {
     let along_y = matches!(side, Side::YMin | Side::YMax);
     let at_max = matches!(side, Side::XMax | Side::YMax);
-    let mut g = if along_y {
+    let g = if along_y {
         grid.transposed()
     } else {
         grid.clone()
     };
+    (g, along_y, at_max)
+}
+
+/// Removes the node lines of `side` closer than `size` to its edge (rule 6's negative sizes),
+/// keeping at least two lines.
+fn crop(grid: &mut Grid, side: Side, size: f64) -> Result<(), BathyError> {
+    let (mut g, along_y, at_max) = side_frame(grid, side);
     let nx = g.xs.len();
     let tol = 1e-9 * size.max(1.0);
     let keep: Vec<bool> = if at_max {
@@ -466,13 +473,7 @@ fn crop(grid: &mut Grid, side: Side, size: f64) -> Result<(), BathyError> {
 
 /// Adds a band of width `size` on `side`, heights going linearly from the edge to `target`.
 fn band(grid: &mut Grid, side: Side, size: f64, target: Option<f64>, dp: f64) {
-    let along_y = matches!(side, Side::YMin | Side::YMax);
-    let at_max = matches!(side, Side::XMax | Side::YMax);
-    let mut g = if along_y {
-        grid.transposed()
-    } else {
-        grid.clone()
-    };
+    let (mut g, along_y, at_max) = side_frame(grid, side);
     let nx = g.xs.len();
     let n = intervals(size, dp);
     let edge = if at_max { nx - 1 } else { 0 };
