@@ -756,42 +756,81 @@ pub(super) fn clear_nodes(lat: &mut Lattice, free: &[FreeParticle]) {
 /// Free particles closer than this many dp to a particle of another block are reported.
 pub const OVERLAP: f64 = 0.5;
 
-/// How many of the new points `pts` (of block `kind`, `mk`) lie closer than [`OVERLAP`]·dp to
-/// a free particle of another block drawn before, with the first such pair (new point, earlier
-/// particle); `None` when none does. Free drawing does not merge particles (GenCase keeps even the coincident rows of
-/// two extrusions that meet), so such overlaps are kept and reported.
-pub(super) fn overlaps(
-    earlier: &[FreeParticle],
-    pts: &[Xyz],
-    kind: NodeType,
-    mk: u16,
-    dp: f64,
-) -> Option<(usize, Xyz, FreeParticle)> {
-    let size = OVERLAP * dp;
-    let cell = |x: &Xyz| x.map(|v| (v / size).floor() as i64);
-    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
-    for (i, f) in earlier.iter().enumerate() {
-        if (f.kind, f.mk) != (kind, mk) {
-            grid.entry(cell(&f.pos)).or_default().push(i);
+/// The free particles drawn so far, in drawing order, with a hash of their positions on cells
+/// of [`OVERLAP`]·dp so that each command's overlap check costs its own points only.
+#[derive(Debug, Clone)]
+pub(super) struct FreeParticles {
+    list: Vec<FreeParticle>,
+    cells: std::collections::HashMap<[i64; 3], Vec<u32>>,
+    size: f64,
+}
+
+impl FreeParticles {
+    /// No particle yet, for a lattice of spacing `dp`.
+    pub(super) fn new(dp: f64) -> Self {
+        FreeParticles {
+            list: Vec::new(),
+            cells: Default::default(),
+            size: OVERLAP * dp,
         }
     }
-    let mut count = 0;
-    let mut first = None;
-    for x in pts {
-        let c = cell(x);
-        let near = (0..27).find_map(|n| {
-            let key = [c[0] + n / 9 - 1, c[1] + n / 3 % 3 - 1, c[2] + n % 3 - 1];
-            grid.get(&key)?
-                .iter()
-                .map(|&i| earlier[i])
-                .find(|f| norm(sub(f.pos, *x)) < size)
-        });
-        if let Some(f) = near {
-            count += 1;
-            first.get_or_insert((*x, f));
+
+    fn cell(&self, x: &Xyz) -> [i64; 3] {
+        x.map(|v| (v / self.size).floor() as i64)
+    }
+
+    /// How many of the new points `pts` (of block `kind`, `mk`) lie closer than [`OVERLAP`]·dp
+    /// to a free particle of another block drawn before, with the first such pair (new point,
+    /// earlier particle); `None` when none does. Free drawing does not merge particles (GenCase
+    /// keeps even the coincident rows of two extrusions that meet), so such overlaps are kept
+    /// and reported.
+    pub(super) fn overlaps(
+        &self,
+        pts: &[Xyz],
+        kind: NodeType,
+        mk: u16,
+    ) -> Option<(usize, Xyz, FreeParticle)> {
+        let mut count = 0;
+        let mut first = None;
+        for x in pts {
+            let c = self.cell(x);
+            let near = (0..27).find_map(|n| {
+                let key = [c[0] + n / 9 - 1, c[1] + n / 3 % 3 - 1, c[2] + n % 3 - 1];
+                self.cells
+                    .get(&key)?
+                    .iter()
+                    .map(|&i| self.list[i as usize])
+                    .find(|f| (f.kind, f.mk) != (kind, mk) && norm(sub(f.pos, *x)) < self.size)
+            });
+            if let Some(f) = near {
+                count += 1;
+                first.get_or_insert((*x, f));
+            }
+        }
+        first.map(|(x, f)| (count, x, f))
+    }
+
+    /// Appends the points `pts` as particles of block (`kind`, `mk`).
+    pub(super) fn extend(&mut self, pts: Vec<Xyz>, kind: NodeType, mk: u16) {
+        for pos in pts {
+            let key = self.cell(&pos);
+            self.cells
+                .entry(key)
+                .or_default()
+                .push(self.list.len() as u32);
+            self.list.push(FreeParticle { pos, kind, mk });
         }
     }
-    first.map(|(x, f)| (count, x, f))
+
+    /// The particles, in drawing order.
+    pub(super) fn as_slice(&self) -> &[FreeParticle] {
+        &self.list
+    }
+
+    /// The particles, in drawing order.
+    pub(super) fn into_vec(self) -> Vec<FreeParticle> {
+        self.list
+    }
 }
 
 /// The notice owed to a free-drawn command whose rule is deltasph's own (no GenCase reference

@@ -253,7 +253,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
     let mut saved_matrix: Vec<Affine> = Vec::new();
     let mut saved_mk = st.mk;
     let mut saved_sides: Vec<polygons::Sides> = Vec::new();
-    let mut free_particles = Vec::new();
+    let mut free_particles = free::FreeParticles::new(lat.dp);
     let mut debug_files = Vec::new();
     let mut bathymetries = 0;
     for at in program {
@@ -649,11 +649,11 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             });
         }
     }
-    free::clear_nodes(lat, &free_particles);
+    free::clear_nodes(lat, free_particles.as_slice());
     Ok(RunOutput {
         notices,
         shape_files,
-        free: free_particles,
+        free: free_particles.into_vec(),
         debug_files,
     })
 }
@@ -688,7 +688,7 @@ fn free_draw(
     st: &State,
     at: &CommandAt,
     recorded: &mut Vec<Recorded>,
-    out: &mut Vec<free::FreeParticle>,
+    out: &mut free::FreeParticles,
     notices: &mut Vec<Notice>,
 ) -> Result<(), GenError> {
     let unimpl = |why: &str| GenError::Unimplemented {
@@ -765,8 +765,9 @@ fn free_draw(
     }
     let reported = |n: &Notice| n.pos == at.pos && n.message.starts_with(OVERLAP_NOTICE);
     // A command run again by a runlist is reported once, for its first overlap.
-    if let Some((n, x, f)) =
-        free::overlaps(out, &pts, kind, mk, lat.dp).filter(|_| !notices.iter().any(reported))
+    if let Some((n, x, f)) = out
+        .overlaps(&pts, kind, mk)
+        .filter(|_| !notices.iter().any(reported))
     {
         notices.push(Notice {
             pos: at.pos,
@@ -784,20 +785,12 @@ fn free_draw(
             ),
         });
     }
-    extend_free(out, pts, kind, mk);
+    out.extend(pts, kind, mk);
     Ok(())
 }
 
 /// The start of the notice about free particles that overlap another block's.
 const OVERLAP_NOTICE: &str = "free drawing: particles overlap";
-
-/// Appends the points `pts` as free particles of block (`kind`, `mk`).
-fn extend_free(out: &mut Vec<free::FreeParticle>, pts: Vec<Xyz>, kind: NodeType, mk: u16) {
-    out.extend(
-        pts.into_iter()
-            .map(|pos| free::FreeParticle { pos, kind, mk }),
-    );
-}
 
 /// "mkbound 3" or "mkfluid 0": a block as the case names it.
 fn block_name(kind: NodeType, mk: u16) -> String {
