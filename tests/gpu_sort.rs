@@ -5,8 +5,10 @@
 //! that of the GPU's atomics, so it is compared as a set).
 mod common;
 
-use common::gpu::gpu_context;
-use deltasph::backend::gpu::{grid_dims, GpuBackend};
+use common::gpu::{gpu_context, processed_setup};
+use common::run::temp_dir;
+use deltasph::backend::gpu::{estimate_bytes, grid_dims, GpuBackend};
+use deltasph::backend::Backend;
 use deltasph::physics::kernels::{Dim, KernelKind};
 use deltasph::physics::scheme::{Diffusion, Integrator, Scheme, Viscosity};
 use deltasph::solver::grid::CellGrid;
@@ -176,4 +178,42 @@ fn gpu_refuses_a_case_too_large_for_the_adapter_before_allocating_it() {
         err.contains("does not fit the GPU") && err.contains("MiB") && err.contains("cells"),
         "{err}"
     );
+}
+
+/// The issue's memory target on the anchor configuration (the bundled SPHERIC-2 dam break: DBC,
+/// Verlet, Wendland, artificial viscosity, Molteni), here at dp = 0.04 m: at most 120 bytes per
+/// particle on the device, cells and all, because the sort reorders through arrays that are dead
+/// while it runs instead of a scratch copy of each. And the estimate that decides whether a case
+/// fits the adapter is an upper bound of what is allocated, within 4 KiB.
+#[test]
+fn gpu_memory_per_particle_is_within_120_bytes_and_the_estimate_bounds_it() {
+    let Some(ctx) = gpu_context() else {
+        return;
+    };
+    let xml = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("cases/spheric2_dambreak3d/Spheric2_Def.xml"),
+    )
+    .expect("the bundled SPHERIC-2 case")
+    .replacen(r#"dp="0.02""#, r#"dp="0.04""#, 1);
+    let dir = temp_dir("gpu-memory");
+    let (_, s) = processed_setup(&dir, "Spheric2", &xml);
+    let n = s.state.len() as u64;
+    let dims = grid_dims(s.domain, 2.0 * s.scheme.h, s.scheme.dim);
+    let ncells = dims.iter().map(|&d| d as u64).product::<u64>();
+    let estimate = estimate_bytes(&s.scheme, n, ncells, 0, 0);
+    let backend = GpuBackend::with_context(ctx, s.scheme, s.state, s.bodies, s.domain)
+        .expect("the GPU backend starts");
+    let bytes = backend.memory_bytes();
+    let per = bytes as f64 / n as f64;
+    eprintln!(
+        "{n} particles, {ncells} cells: {bytes} bytes ({per:.1} per particle), estimate {estimate}"
+    );
+    assert!(n > 10_000, "{n} particles");
+    assert!(per <= 120.0, "{per:.1} bytes per particle");
+    assert!(
+        bytes <= estimate && estimate <= bytes + 4096,
+        "estimate {estimate} against {bytes} allocated"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -404,7 +404,7 @@ fn the_gpu_backend_compiles_the_advanced_shifting_passes_only_for_shifting_4() {
     assert!(
         !without
             .iter()
-            .any(|n| n.starts_with("fs_") || n.starts_with("adv_") || n == "reorder_adv"),
+            .any(|n| n.starts_with("fs_") || n.starts_with("adv_") || n.starts_with("reorder_adv")),
         "a case without Shifting=4 compiles none of its passes: {without:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);

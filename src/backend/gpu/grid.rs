@@ -2,6 +2,12 @@
 //! `shaders/scan.wgsl`): histogram of the cell keys with atomic counts, exclusive prefix scan
 //! of the counts into the cell starts, scatter into the permutation, reorder of every particle
 //! array through it.
+//!
+//! The reorder needs no array of its own: each particle array is gathered into a scratch array
+//! that is dead while the sort runs (the accelerations for vec4 arrays, which every force
+//! evaluation rewrites before reading; the sort keys for u32 arrays, consumed by the scatter)
+//! and copied back. That keeps the sort at 12 bytes per particle (keys, ranks, permutation)
+//! where a scratch copy of every array took 64 or more.
 
 use super::context::GpuContext;
 use super::kernels::{
@@ -13,7 +19,8 @@ use super::timing::Timer;
 const SCAN_BLOCK: u32 = 1024;
 const SCAN_WG: u32 = 256;
 
-/// The particle arrays the sort reorders, and the uniform of the run.
+/// The particle arrays the sort reorders, the scratch it reorders them through, and the uniform
+/// of the run.
 pub struct SortInputs<'a> {
     /// The run's `Params`.
     pub params: &'a wgpu::Buffer,
@@ -29,6 +36,20 @@ pub struct SortInputs<'a> {
     pub oldp: Option<&'a wgpu::Buffer>,
     /// Advanced shifting's shifting velocities and surface types (`None` without `Shifting=4`).
     pub adv: Option<(&'a wgpu::Buffer, &'a wgpu::Buffer)>,
+    /// A vec4 array of at least as many elements as particles whose content is dead while the
+    /// sort runs (the accelerations).
+    pub scratch: &'a wgpu::Buffer,
+}
+
+/// The reorder of one particle array: its gather into the scratch, and the copy back.
+struct Reorder {
+    kernel: Kernel,
+    /// The scratch the gather writes.
+    from: wgpu::Buffer,
+    /// The array copied back into.
+    to: wgpu::Buffer,
+    /// Bytes per particle.
+    size: u64,
 }
 
 /// One level of the prefix scan.
@@ -51,22 +72,18 @@ pub struct GpuSort {
     /// The cell starts: `starts[k]` = first sorted index of key k (`2·ncells + 1` entries).
     pub starts: wgpu::Buffer,
     perm: wgpu::Buffer,
-    tmp: Vec<wgpu::Buffer>,
     levels: Vec<ScanLevel>,
     cell_keys: Kernel,
     scatter: Kernel,
-    reorder_state: Kernel,
-    reorder_aux: Kernel,
-    reorder_oldp: Option<Kernel>,
-    reorder_adv: Option<Kernel>,
+    /// One per particle array, in the order they are recorded.
+    reorders: Vec<Reorder>,
 }
 
-/// Bytes the sort allocates for `cap` particles and `ncells` cells (`adv`: with advanced
-/// shifting's state).
-pub fn sort_bytes(cap: u64, ncells: u64, symplectic: bool, adv: bool) -> u64 {
+/// Bytes the sort allocates for `cap` particles and `ncells` cells (the reorder borrows its
+/// scratch).
+pub fn sort_bytes(cap: u64, ncells: u64) -> u64 {
     let nkeys = 2 * ncells + 1;
-    let per_particle =
-        4 * 3 + 16 + 16 + 4 + 16 + if symplectic { 16 } else { 0 } + if adv { 20 } else { 0 };
+    let per_particle = 4 * 3;
     let mut scan = 0;
     let mut len = nkeys;
     while len > u64::from(SCAN_BLOCK) {
@@ -86,25 +103,14 @@ impl GpuSort {
         let counts = storage(ctx, "cell counts", 4 * u64::from(nkeys));
         let starts = storage(ctx, "cell starts", 4 * u64::from(nkeys));
         let perm = storage(ctx, "permutation", 4 * n);
-        let tmp_posr = storage(ctx, "reorder posr", 16 * n);
-        let tmp_velp = storage(ctx, "reorder velp", 16 * n);
-        let tmp_idp = storage(ctx, "reorder idp", 4 * n);
-        let tmp_oldv = storage(ctx, "reorder oldv", 16 * n);
-        let tmp_oldp = storage(
-            ctx,
-            "reorder oldp",
-            if inp.oldp.is_some() { 16 * n } else { 16 },
-        );
-        let adv_bytes = |b: u64| if inp.adv.is_some() { b * n } else { 16 };
-        let tmp_adv_vel = storage(ctx, "reorder shifting velocities", adv_bytes(16));
-        let tmp_fstype = storage(ctx, "reorder surface types", adv_bytes(4));
         let grid = module(ctx, "grid.wgsl", &[COMMON_WGSL, GRID_WGSL])?;
         let p = inp.params;
-        let k = |entry: &str, b: &[(u32, Access, &wgpu::Buffer)]| {
-            kernels::kernel(ctx, &grid, entry, entry.to_string(), WG, &[], b)
+        let k = |entry: &str, name: &str, b: &[(u32, Access, &wgpu::Buffer)]| {
+            kernels::kernel(ctx, &grid, entry, name.to_string(), WG, &[], b)
         };
         use Access::{Read, Uniform, Write};
         let cell_keys = k(
+            "cell_keys",
             "cell_keys",
             &[
                 (0, Uniform, p),
@@ -116,6 +122,7 @@ impl GpuSort {
         )?;
         let scatter = k(
             "scatter",
+            "scatter",
             &[
                 (0, Uniform, p),
                 (2, Write, &keys),
@@ -124,54 +131,54 @@ impl GpuSort {
                 (6, Write, &perm),
             ],
         )?;
-        let reorder_state = k(
-            "reorder_state",
-            &[
-                (0, Uniform, p),
-                (1, Read, inp.posr),
-                (6, Write, &perm),
-                (7, Read, inp.velp),
-                (8, Read, inp.idp),
-                (9, Write, &tmp_posr),
-                (10, Write, &tmp_velp),
-                (11, Write, &tmp_idp),
-            ],
-        )?;
-        let reorder_aux = k(
-            "reorder_aux",
-            &[
-                (0, Uniform, p),
-                (6, Write, &perm),
-                (12, Read, inp.oldv),
-                (14, Write, &tmp_oldv),
-            ],
-        )?;
-        let reorder_oldp = match inp.oldp {
-            Some(oldp) => Some(k(
-                "reorder_oldp",
-                &[
-                    (0, Uniform, p),
-                    (6, Write, &perm),
-                    (13, Read, oldp),
-                    (15, Write, &tmp_oldp),
-                ],
-            )?),
-            None => None,
-        };
-        let reorder_adv = match inp.adv {
-            Some((vel, types)) => Some(k(
-                "reorder_adv",
-                &[
-                    (0, Uniform, p),
-                    (6, Write, &perm),
-                    (16, Read, vel),
-                    (17, Read, types),
-                    (18, Write, &tmp_adv_vel),
-                    (19, Write, &tmp_fstype),
-                ],
-            )?),
-            None => None,
-        };
+        let mut arrays: Vec<(&str, &wgpu::Buffer, u64)> = vec![
+            ("reorder_posr", inp.posr, 16),
+            ("reorder_velp", inp.velp, 16),
+            ("reorder_idp", inp.idp, 4),
+            ("reorder_oldv", inp.oldv, 16),
+        ];
+        if let Some(oldp) = inp.oldp {
+            arrays.push(("reorder_oldp", oldp, 16));
+        }
+        if let Some((vel, types)) = inp.adv {
+            arrays.push(("reorder_adv_vel", vel, 16));
+            arrays.push(("reorder_adv_types", types, 4));
+        }
+        anyhow::ensure!(
+            inp.scratch.size() >= 16 * n,
+            "the sort's scratch holds {} bytes, {} particles need {}",
+            inp.scratch.size(),
+            n,
+            16 * n
+        );
+        let reorders = arrays
+            .into_iter()
+            .map(|(name, array, size)| {
+                let (entry, from) = if size == 16 {
+                    ("gather4", inp.scratch)
+                } else {
+                    ("gather1", &keys)
+                };
+                let dst = if size == 16 { 8 } else { 2 };
+                let src = if size == 16 { 7 } else { 9 };
+                let kernel = k(
+                    entry,
+                    name,
+                    &[
+                        (0, Uniform, p),
+                        (6, Write, &perm),
+                        (src, Read, array),
+                        (dst, Write, from),
+                    ],
+                )?;
+                Ok(Reorder {
+                    kernel,
+                    from: from.clone(),
+                    to: array.clone(),
+                    size,
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
         let levels = scan_levels(ctx, &counts, &starts, nkeys)?;
         Ok(GpuSort {
             nkeys,
@@ -180,52 +187,28 @@ impl GpuSort {
             counts,
             starts,
             perm,
-            tmp: vec![
-                tmp_posr,
-                tmp_velp,
-                tmp_idp,
-                tmp_oldv,
-                tmp_oldp,
-                tmp_adv_vel,
-                tmp_fstype,
-            ],
             levels,
             cell_keys,
             scatter,
-            reorder_state,
-            reorder_aux,
-            reorder_oldp,
-            reorder_adv,
+            reorders,
         })
     }
 
     /// The names of the kernels, for the run log and the timer.
     pub fn kernel_names(&self) -> Vec<&str> {
-        let mut v = vec![self.cell_keys.name.as_str(), "scan_blocks", "add_offsets"];
-        v.extend([
+        let mut v = vec![
+            self.cell_keys.name.as_str(),
+            "scan_blocks",
+            "add_offsets",
             self.scatter.name.as_str(),
-            self.reorder_state.name.as_str(),
-            self.reorder_aux.name.as_str(),
-        ]);
-        if let Some(k) = &self.reorder_oldp {
-            v.push(k.name.as_str());
-        }
-        if let Some(k) = &self.reorder_adv {
-            v.push(k.name.as_str());
-        }
+        ];
+        v.extend(self.reorders.iter().map(|r| r.kernel.name.as_str()));
         v
     }
 
-    /// Records the sort of `n` particles: afterwards the particle arrays of `inp` are in cell
-    /// order and [`GpuSort::starts`] holds the cell starts.
-    pub fn record(
-        &self,
-        enc: &mut wgpu::CommandEncoder,
-        timer: &mut Timer,
-        n: u32,
-        max_dim: u32,
-        inp: &SortInputs,
-    ) {
+    /// Records the sort of `n` particles: afterwards the particle arrays are in cell order and
+    /// [`GpuSort::starts`] holds the cell starts.
+    pub fn record(&self, enc: &mut wgpu::CommandEncoder, timer: &mut Timer, n: u32, max_dim: u32) {
         if n == 0 {
             return;
         }
@@ -240,21 +223,10 @@ impl GpuSort {
             }
         }
         timer.dispatch(enc, &self.scatter, n, max_dim);
-        timer.dispatch(enc, &self.reorder_state, n, max_dim);
-        timer.dispatch(enc, &self.reorder_aux, n, max_dim);
-        let n = u64::from(n);
-        enc.copy_buffer_to_buffer(&self.tmp[0], 0, inp.posr, 0, 16 * n);
-        enc.copy_buffer_to_buffer(&self.tmp[1], 0, inp.velp, 0, 16 * n);
-        enc.copy_buffer_to_buffer(&self.tmp[2], 0, inp.idp, 0, (4 * n).next_multiple_of(4));
-        enc.copy_buffer_to_buffer(&self.tmp[3], 0, inp.oldv, 0, 16 * n);
-        if let (Some(k), Some(oldp)) = (&self.reorder_oldp, inp.oldp) {
-            timer.dispatch(enc, k, n as u32, max_dim);
-            enc.copy_buffer_to_buffer(&self.tmp[4], 0, oldp, 0, 16 * n);
-        }
-        if let (Some(k), Some((vel, types))) = (&self.reorder_adv, inp.adv) {
-            timer.dispatch(enc, k, n as u32, max_dim);
-            enc.copy_buffer_to_buffer(&self.tmp[5], 0, vel, 0, 16 * n);
-            enc.copy_buffer_to_buffer(&self.tmp[6], 0, types, 0, (4 * n).next_multiple_of(4));
+        for r in &self.reorders {
+            timer.dispatch(enc, &r.kernel, n, max_dim);
+            let bytes = (r.size * u64::from(n)).next_multiple_of(4);
+            enc.copy_buffer_to_buffer(&r.from, 0, &r.to, 0, bytes);
         }
     }
 
@@ -265,12 +237,11 @@ impl GpuSort {
 
     /// Bytes of the sort's buffers.
     pub fn bytes(&self) -> u64 {
-        let mut b = self.keys.size()
+        let b = self.keys.size()
             + self.rank.size()
             + self.counts.size()
             + self.starts.size()
             + self.perm.size();
-        b += self.tmp.iter().map(|t| t.size()).sum::<u64>();
         b + self
             .levels
             .iter()

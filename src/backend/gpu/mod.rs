@@ -231,7 +231,7 @@ pub fn estimate_bytes(
     });
     particles * per
         + walls
-        + grid::sort_bytes(particles, ncells, symplectic, scheme.shifting_adv.is_some())
+        + grid::sort_bytes(particles, ncells)
         + body_ids * 20
         + bodies * 64
         + 512
@@ -623,6 +623,7 @@ impl GpuBackend {
                 oldv: &buf.oldv,
                 oldp: buf.oldp.as_ref(),
                 adv: adv_of(&scheme, &buf),
+                scratch: &buf.ace,
             },
         )?;
         let (constants, _) = scheme_constants(&scheme);
@@ -749,17 +750,7 @@ impl GpuBackend {
     }
 
     fn record_sort(&mut self, enc: &mut wgpu::CommandEncoder) {
-        let inp = SortInputs {
-            params: &self.buf.params,
-            posr: &self.buf.posr,
-            velp: &self.buf.velp,
-            idp: &self.buf.idp,
-            oldv: &self.buf.oldv,
-            oldp: self.buf.oldp.as_ref(),
-            adv: adv_of(&self.scheme, &self.buf),
-        };
-        self.sort
-            .record(enc, &mut self.timer, self.n, self.max_dim, &inp);
+        self.sort.record(enc, &mut self.timer, self.n, self.max_dim);
     }
 
     /// Records one force evaluation and its reduction, copied to `staging` at `slot`;
