@@ -44,6 +44,10 @@ struct Params {
     rhop_max: f32,
     sps_smag: f32,
     sps_blin: f32,
+    reach: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
     gravity: vec4<f32>,
     domain_hi: vec4<f32>,
     // Per periodic axis (solver::periodic): the shift of a particle leaving through the upper
@@ -82,8 +86,8 @@ struct Around {
 }
 
 fn around(c: vec3<u32>) -> Around {
-    let lo = vec3<u32>(select(c.x - 1u, 0u, c.x == 0u), select(c.y - 1u, 0u, c.y == 0u), select(c.z - 1u, 0u, c.z == 0u));
-    let hi = min(c + vec3<u32>(1u), vec3<u32>(P.nx - 1u, P.ny - 1u, P.nz - 1u));
+    let lo = c - min(c, vec3<u32>(P.reach));
+    let hi = min(c + vec3<u32>(P.reach), vec3<u32>(P.nx - 1u, P.ny - 1u, P.nz - 1u));
     return Around(lo, hi);
 }
 

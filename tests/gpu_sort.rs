@@ -1,17 +1,17 @@
 //! The GPU counting sort (shaders/grid.wgsl, shaders/scan.wgsl) against
 //! `deltasph::solver::grid::CellGrid::sort` on random particles, in 2D and 3D, with grids small
-//! and large enough to need one, two and three levels of the prefix scan: the same cell starts
+//! and large enough to need one, two and three levels of the prefix scan, with cells of 2h and of h: the same cell starts
 //! for boundaries and fluid, and the same particles in every cell (the order within a cell is
 //! that of the GPU's atomics, so it is compared as a set).
 mod common;
 
 use common::gpu::{gpu_context, processed_setup};
 use common::run::temp_dir;
-use deltasph::backend::gpu::{estimate_bytes, grid_dims, GpuBackend};
+use deltasph::backend::gpu::{estimate_bytes, GpuBackend};
 use deltasph::backend::Backend;
 use deltasph::physics::kernels::{Dim, KernelKind};
 use deltasph::physics::scheme::{Diffusion, Integrator, Scheme, Viscosity};
-use deltasph::solver::grid::CellGrid;
+use deltasph::solver::grid::{CellGrid, CellLayout};
 use deltasph::solver::state::ParticleState;
 
 /// A valid scheme of smoothing length `h` (the sort only uses h and the dimension).
@@ -60,22 +60,23 @@ impl Rng {
     }
 }
 
-/// Sorts `n` random particles (`nb` boundaries) over `cells` cells of side `size` on both sides
-/// and compares.
-fn check(dim: Dim, cells: [usize; 3], size: f64, n: usize, nb: usize, seed: u64) {
+/// Sorts `n` random particles (`nb` boundaries) over `cells` cells of the support `size` on both
+/// sides and compares; the backends' layout rule gives cells of the support or of half of it
+/// (`reach` 1 or 2).
+fn check(dim: Dim, cells: [usize; 3], size: f64, reach: usize, n: usize, nb: usize, seed: u64) {
     let Some(ctx) = gpu_context() else {
         return;
     };
     let mut rng = Rng(seed);
-    let hi = [0, 1, 2].map(|k| cells[k] as f64 * size - 0.5 * size);
+    let hi = [0, 1, 2].map(|k| cells[k] as f64 * size - 0.25 * size);
     let mut pos = Vec::with_capacity(n);
     for i in 0..n {
-        // Inside a cell, a margin of 1% of the cell from its faces (f32 and f64 agree on the
-        // cell); every 50th particle outside the grid, where both clamp.
+        // Inside a half cell, a margin of 1% of it from its faces (f32 and f64 agree on the
+        // cell of either layout); every 50th particle outside the grid, where both clamp.
         let mut p = [0.0; 3];
         for (k, pk) in p.iter_mut().enumerate() {
-            let c = (rng.next() * cells[k] as f64).floor();
-            *pk = (c + 0.01 + 0.98 * rng.next()) * size;
+            let c = (rng.next() * (2 * cells[k]) as f64).floor();
+            *pk = (c + 0.01 + 0.98 * rng.next()) * 0.5 * size;
             if i % 50 == 7 {
                 *pk = if rng.next() < 0.5 {
                     -0.3 * size
@@ -98,17 +99,14 @@ fn check(dim: Dim, cells: [usize; 3], size: f64, n: usize, nb: usize, seed: u64)
     };
     let domain = ([0.0; 3], hi);
     let h = 0.5 * size;
-    let mut grid = CellGrid::new(domain.0, domain.1, size, dim);
-    let mut expected_dims = cells;
+    let layout = CellLayout::for_search(domain.0, domain.1, size, n, dim);
+    let mut grid = CellGrid::with_layout(domain.0, layout, dim);
+    let mut expected_dims = cells.map(|c| c * reach);
     if dim == Dim::Two {
         expected_dims[1] = 1;
     }
+    assert_eq!(layout.reach, reach, "the layout of the test");
     assert_eq!(grid.dims(), expected_dims, "the grid of the test");
-    assert_eq!(
-        grid_dims(domain, size, dim),
-        expected_dims,
-        "the GPU's grid"
-    );
     let perm = grid.sort(&pos, nb);
     let mut gpu = GpuBackend::with_context(ctx, scheme(dim, h), state, Vec::new(), domain)
         .expect("the GPU backend starts");
@@ -137,18 +135,28 @@ fn check(dim: Dim, cells: [usize; 3], size: f64, n: usize, nb: usize, seed: u64)
 
 #[test]
 fn gpu_sort_matches_the_cell_grid_2d() {
-    check(Dim::Two, [23, 1, 17], 0.1, 3000, 700, 1);
+    check(Dim::Two, [23, 1, 17], 0.1, 1, 3000, 700, 1);
+}
+
+#[test]
+fn gpu_sort_matches_the_cell_grid_of_half_cells_2d() {
+    check(Dim::Two, [10, 1, 8], 0.1, 2, 3000, 700, 4);
+}
+
+#[test]
+fn gpu_sort_matches_the_cell_grid_of_half_cells_3d() {
+    check(Dim::Three, [6, 5, 4], 0.05, 2, 6000, 1500, 5);
 }
 
 #[test]
 fn gpu_sort_matches_the_cell_grid_3d() {
-    check(Dim::Three, [13, 11, 9], 0.05, 6000, 1500, 2);
+    check(Dim::Three, [13, 11, 9], 0.05, 1, 6000, 1500, 2);
 }
 
 #[test]
 fn gpu_sort_matches_the_cell_grid_with_a_three_level_scan() {
     // 2·ncells + 1 = 1 404 001 keys: 1372 blocks of 1024, then 2, then 1.
-    check(Dim::Three, [130, 60, 90], 0.02, 40_000, 9_000, 3);
+    check(Dim::Three, [130, 60, 90], 0.02, 1, 40_000, 9_000, 3);
 }
 
 #[test]
@@ -199,8 +207,18 @@ fn gpu_memory_per_particle_is_within_120_bytes_and_the_estimate_bounds_it() {
     let dir = temp_dir("gpu-memory");
     let (_, s) = processed_setup(&dir, "Spheric2", &xml);
     let n = s.state.len() as u64;
-    let dims = grid_dims(s.domain, 2.0 * s.scheme.h, s.scheme.dim);
-    let ncells = dims.iter().map(|&d| d as u64).product::<u64>();
+    let layout = CellLayout::for_search(
+        s.domain.0,
+        s.domain.1,
+        2.0 * s.scheme.h,
+        s.state.len(),
+        s.scheme.dim,
+    );
+    assert_eq!(
+        layout.reach, 2,
+        "the dam break's grid is dense enough for cells of h"
+    );
+    let ncells = layout.ncells();
     let estimate = estimate_bytes(&s.scheme, n, ncells, 0, 0);
     let backend = GpuBackend::with_context(ctx, s.scheme, s.state, s.bodies, s.domain)
         .expect("the GPU backend starts");

@@ -1,11 +1,75 @@
-//! The cell grid of the neighbour search: cells of side 2h over the simulation domain, particles
-//! sorted by cell with a counting sort (histogram, prefix sum, scatter), boundaries and fluid
-//! sorted separately so that a pass can visit only the group it needs.
+//! The cell grid of the neighbour search: cells of side 2h (or h) over the simulation domain,
+//! particles sorted by cell with a counting sort (histogram, prefix sum, scatter), boundaries and
+//! fluid sorted separately so that a pass can visit only the group it needs.
 //!
-//! Cells are numbered (x, y, z) with z fastest, so the three cells z−1, z, z+1 of one (x, y)
-//! column are one contiguous particle range: a neighbour visit is 9 ranges in 3D, 3 in 2D.
+//! Cells are numbered (x, y, z) with z fastest, so the cells z−r..=z+r of one (x, y) column are
+//! one contiguous particle range: with cells of 2h (reach r = 1) a neighbour visit is 9 ranges in
+//! 3D, 3 in 2D; with cells of h (r = 2) 25 and 5 ranges over a smaller volume (125 h³ against
+//! 216 h³ in 3D), so 40% fewer pairs are checked. [`CellLayout::for_search`] picks cells of h
+//! where their starts cost little memory, and both backends search with the layout it gives.
 
 use crate::physics::kernels::Dim;
+
+/// The geometry of a grid: the side of its cells, how many cells either side a search reaches,
+/// and the cells per axis. Computed without allocating anything, so that a case too large for a
+/// device is refused before its cells exist.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellLayout {
+    /// Side of a cell [m].
+    pub size: f64,
+    /// Cells either side of a particle's cell that the neighbour search visits.
+    pub reach: usize,
+    /// Cells per axis (y is 1 in 2D).
+    pub dims: [usize; 3],
+}
+
+impl CellLayout {
+    /// Cells of side `size` covering [min, max], searched `reach` cells either side.
+    pub fn new(min: [f64; 3], max: [f64; 3], size: f64, reach: usize, dim: Dim) -> Self {
+        let dims = [0, 1, 2].map(|k| {
+            if dim == Dim::Two && k == 1 {
+                1
+            } else {
+                (((max[k] - min[k]) / size).floor() as usize + 1).max(1)
+            }
+        });
+        CellLayout { size, reach, dims }
+    }
+
+    /// The layout of a run's neighbour search for `particles` particles and kernel support
+    /// `support` (2h): cells of h searched two cells either side when the grid has at most half
+    /// as many cells as particles (its starts then cost the GPU at most 8 bytes per particle),
+    /// else cells of 2h searched one cell either side (a sparse domain, mostly air).
+    pub fn for_search(
+        min: [f64; 3],
+        max: [f64; 3],
+        support: f64,
+        particles: usize,
+        dim: Dim,
+    ) -> Self {
+        let half = CellLayout::new(min, max, 0.5 * support, 2, dim);
+        if half.ncells() <= particles as u64 / 2 {
+            half
+        } else {
+            CellLayout::new(min, max, support, 1, dim)
+        }
+    }
+
+    /// The layout for a run log: "cells of h = 0.02 m" (searched two cells either side) or
+    /// "cells of 2h = 0.04 m" (one).
+    pub fn label(&self) -> String {
+        let side = if self.reach == 1 { "2h" } else { "h" };
+        format!("cells of {side} = {:.4e} m", self.size)
+    }
+
+    /// Number of cells (saturating: a layout too large for any device still compares).
+    pub fn ncells(&self) -> u64 {
+        self.dims
+            .iter()
+            .map(|&d| d as u64)
+            .fold(1u64, u64::saturating_mul)
+    }
+}
 
 /// The grid geometry and, after [`CellGrid::sort`], the first particle of every cell per group.
 #[derive(Debug, Clone)]
@@ -13,6 +77,7 @@ pub struct CellGrid {
     origin: [f64; 3],
     inv_size: f64,
     n: [usize; 3],
+    layout: CellLayout,
     dim: Dim,
     /// First index of each cell among boundary particles (`ncells + 1` entries).
     pub bound_starts: Vec<u32>,
@@ -23,20 +88,21 @@ pub struct CellGrid {
 }
 
 impl CellGrid {
-    /// A grid of cells of side `size` covering [min, max]. In 2D the y axis has one cell.
+    /// A grid of cells of side `size` covering [min, max], searched one cell either side (so
+    /// `size` must be at least the search radius). In 2D the y axis has one cell.
     pub fn new(min: [f64; 3], max: [f64; 3], size: f64, dim: Dim) -> Self {
-        let mut n = [1usize; 3];
-        for k in 0..3 {
-            if dim == Dim::Two && k == 1 {
-                continue;
-            }
-            n[k] = (((max[k] - min[k]) / size).floor() as usize + 1).max(1);
-        }
+        Self::with_layout(min, CellLayout::new(min, max, size, 1, dim), dim)
+    }
+
+    /// The grid of `layout` with its corner at `min`.
+    pub fn with_layout(min: [f64; 3], layout: CellLayout, dim: Dim) -> Self {
+        let n = layout.dims;
         let ncells = n[0] * n[1] * n[2];
         CellGrid {
             origin: min,
-            inv_size: 1.0 / size,
+            inv_size: 1.0 / layout.size,
             n,
+            layout,
             dim,
             bound_starts: vec![0; ncells + 1],
             fluid_starts: vec![0; ncells + 1],
@@ -52,6 +118,11 @@ impl CellGrid {
     /// Cells per axis.
     pub fn dims(&self) -> [usize; 3] {
         self.n
+    }
+
+    /// The layout the grid was built with.
+    pub fn layout(&self) -> CellLayout {
+        self.layout
     }
 
     /// Cell coordinates of a position (clamped into the grid).
@@ -106,14 +177,15 @@ impl CellGrid {
         starts: &[u32],
         mut f: impl FnMut(usize, usize),
     ) {
-        let z0 = c[2].saturating_sub(1);
-        let z1 = (c[2] + 1).min(self.n[2] - 1);
-        let x0 = c[0].saturating_sub(1);
-        let x1 = (c[0] + 1).min(self.n[0] - 1);
+        let r = self.layout.reach;
+        let z0 = c[2].saturating_sub(r);
+        let z1 = (c[2] + r).min(self.n[2] - 1);
+        let x0 = c[0].saturating_sub(r);
+        let x1 = (c[0] + r).min(self.n[0] - 1);
         let (y0, y1) = if self.dim == Dim::Two {
             (0, 0)
         } else {
-            (c[1].saturating_sub(1), (c[1] + 1).min(self.n[1] - 1))
+            (c[1].saturating_sub(r), (c[1] + r).min(self.n[1] - 1))
         };
         for x in x0..=x1 {
             for y in y0..=y1 {
@@ -158,9 +230,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn neighbour_ranges_contain_every_particle_within_one_cell_size() {
-        // Pseudo-random points; brute force vs grid for the 3D and 2D layouts.
-        for dim in [Dim::Three, Dim::Two] {
+    fn neighbour_ranges_contain_every_particle_within_the_search_radius() {
+        // Pseudo-random points; brute force vs grid for the 3D and 2D layouts, with cells of the
+        // radius searched one cell either side and cells of half of it searched two.
+        for (dim, size, reach) in [
+            (Dim::Three, 0.1, 1),
+            (Dim::Two, 0.1, 1),
+            (Dim::Three, 0.05, 2),
+            (Dim::Two, 0.05, 2),
+        ] {
+            let radius = size * reach as f64;
             let mut pos = Vec::new();
             let mut s = 12345u64;
             let mut rnd = || {
@@ -174,27 +253,58 @@ mod tests {
                 pos.push([rnd(), y, rnd() * 0.5]);
             }
             let nb = 200;
-            let size = 0.1;
-            let mut g = CellGrid::new([0.0; 3], [1.0, 1.0, 0.5], size, dim);
+            let (lo, hi) = ([0.0; 3], [1.0, 1.0, 0.5]);
+            let mut g = CellGrid::with_layout(lo, CellLayout::new(lo, hi, size, reach, dim), dim);
             let perm = g.sort(&pos, nb);
             let sorted: Vec<[f64; 3]> = perm.iter().map(|&i| pos[i as usize]).collect();
             assert!(
                 perm[..nb].iter().all(|&i| (i as usize) < nb),
                 "groups stay apart"
             );
+            let mut visited = 0;
             for i in 0..sorted.len() {
                 let c = g.coords(sorted[i]);
                 let mut found = Vec::new();
                 for starts in [&g.bound_starts, &g.fluid_starts] {
                     g.for_neighbour_ranges(c, starts, |b, e| found.extend(b..e));
                 }
+                visited += found.len();
                 for j in 0..sorted.len() {
                     let d2: f64 = (0..3).map(|k| (sorted[i][k] - sorted[j][k]).powi(2)).sum();
-                    if d2 < size * size {
-                        assert!(found.contains(&j), "{dim:?}: {i} misses {j}");
+                    if d2 < radius * radius {
+                        assert!(found.contains(&j), "{dim:?} reach {reach}: {i} misses {j}");
                     }
                 }
             }
+            // The search stays local: it visits at most the (2r + 1)-cell cube's share of the
+            // particles (uniform points, 20% slack).
+            let side = (2 * reach + 1) as f64 * size;
+            let share = match dim {
+                Dim::Three => side.powi(3) / 0.5,
+                Dim::Two => side.powi(2) / 0.5,
+            };
+            assert!(
+                (visited as f64) < 1.2 * share * (600 * 600) as f64,
+                "{dim:?} reach {reach}: {visited} visits"
+            );
         }
+    }
+
+    #[test]
+    fn half_cells_are_chosen_only_where_the_grid_is_dense() {
+        let (lo, hi) = ([0.0; 3], [1.0, 0.5, 0.5]);
+        // 0.1 m support: 21 × 11 × 11 = 2541 cells of h, 11 × 6 × 6 of 2h.
+        let dense = CellLayout::for_search(lo, hi, 0.1, 2 * 2541, Dim::Three);
+        assert_eq!(
+            (dense.reach, dense.dims, dense.size),
+            (2, [21, 11, 11], 0.05)
+        );
+        let sparse = CellLayout::for_search(lo, hi, 0.1, 2 * 2541 - 2, Dim::Three);
+        assert_eq!(
+            (sparse.reach, sparse.dims, sparse.size),
+            (1, [11, 6, 6], 0.1)
+        );
+        let plane = CellLayout::for_search(lo, hi, 0.1, 2 * 21 * 11, Dim::Two);
+        assert_eq!((plane.reach, plane.dims), (2, [21, 1, 11]));
     }
 }

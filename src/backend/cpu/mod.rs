@@ -20,7 +20,7 @@ use crate::physics::pair::{CubicFn, KernelFn, WendlandFn};
 use crate::physics::scheme::{Diffusion, Integrator, Scheme, Viscosity};
 use crate::physics::shifting::{ShiftMode, ShiftSums};
 use crate::physics::shifting_adv::{provisional_type, FsType, Preloop};
-use crate::solver::grid::CellGrid;
+use crate::solver::grid::{CellGrid, CellLayout};
 use crate::solver::state::{Excluded, MovingBody, OutReason, ParticleState};
 use interact::{AdvTerms, FluidRate, NearPos, Packed, PairConsts, PassInput, WallInput, WallPair};
 
@@ -132,7 +132,9 @@ impl CpuBackend {
         domain: ([f64; 3], [f64; 3]),
     ) -> Self {
         let consts = pair_consts(&scheme);
-        let grid = CellGrid::new(domain.0, domain.1, 2.0 * scheme.h, scheme.dim);
+        let layout =
+            CellLayout::for_search(domain.0, domain.1, 2.0 * scheme.h, state.len(), scheme.dim);
+        let grid = CellGrid::with_layout(domain.0, layout, scheme.dim);
         let nmax = bodies
             .iter()
             .map(|b| b.idp_begin as usize + b.pos0.len())
@@ -855,7 +857,11 @@ pub fn pair_consts(s: &Scheme) -> PairConsts {
 
 impl Backend for CpuBackend {
     fn label(&self) -> String {
-        format!("CPU ({} threads, f64)", rayon::current_num_threads())
+        format!(
+            "CPU ({} threads, f64, {})",
+            rayon::current_num_threads(),
+            self.grid.layout().label()
+        )
     }
 
     fn step(&mut self, time: f64, motion: &mut dyn PoseSource) -> anyhow::Result<StepReport> {

@@ -33,6 +33,7 @@ use crate::physics::integrate;
 use crate::physics::kernels::{Dim, Kernel as SphKernel, KernelKind};
 use crate::physics::scheme::{Diffusion, Integrator, Scheme, Viscosity};
 use crate::physics::shifting::ShiftMode;
+use crate::solver::grid::CellLayout;
 use crate::solver::state::{Excluded, MovingBody, OutReason, ParticleState};
 pub use context::GpuContext;
 use grid::{GpuSort, SortInputs};
@@ -75,6 +76,8 @@ struct GpuParams {
     rhop_max: f32,
     sps_smag: f32,
     sps_blin: f32,
+    reach: u32,
+    pad: [u32; 3],
     gravity: [f32; 4],
     domain_hi: [f32; 4],
     peri_inc: [[f32; 4]; 3],
@@ -200,6 +203,8 @@ pub struct GpuBackend {
     adv_primed: bool,
     max_dim: u32,
     bytes: u64,
+    /// The cells of the neighbour search.
+    layout: CellLayout,
 }
 
 /// What the backend needs per particle and per cell on the device, in bytes.
@@ -346,19 +351,6 @@ fn shift_constants(s: &Scheme) -> Vec<(&'static str, f64)> {
     }
 }
 
-/// Cells per axis of [`crate::solver::grid::CellGrid::new`] over `domain` with cells of side `size`, computed without
-/// allocating its cell arrays (a case too large for the device is refused before anything is
-/// allocated).
-pub fn grid_dims(domain: ([f64; 3], [f64; 3]), size: f64, dim: Dim) -> [usize; 3] {
-    [0, 1, 2].map(|k| {
-        if dim == Dim::Two && k == 1 {
-            1
-        } else {
-            (((domain.1[k] - domain.0[k]) / size).floor() as usize + 1).max(1)
-        }
-    })
-}
-
 /// The advanced shifting arrays the sort permutes (`None` without `Shifting=4`).
 fn adv_of<'a>(scheme: &Scheme, b: &'a Particles) -> Option<(&'a wgpu::Buffer, &'a wgpu::Buffer)> {
     scheme
@@ -406,11 +398,9 @@ impl GpuBackend {
             scheme.shifting_adv.is_none() || scheme.integrator == Integrator::Symplectic,
             "advanced shifting (Shifting=4) needs the symplectic integrator (StepAlgorithm=2)"
         );
-        let dims = grid_dims(domain, 2.0 * scheme.h, scheme.dim);
-        let ncells = dims
-            .iter()
-            .map(|&d| d as u64)
-            .fold(1u64, u64::saturating_mul);
+        let layout = CellLayout::for_search(domain.0, domain.1, 2.0 * scheme.h, np, scheme.dim);
+        let dims = layout.dims;
+        let ncells = layout.ncells();
         let nmax = bodies
             .iter()
             .map(|b| b.idp_begin as usize + b.pos0.len())
@@ -434,13 +424,14 @@ impl GpuBackend {
             .max((2 * ncells + 1).div_ceil(1024));
         if !fits_u32 || largest.0 > ctx.max_binding() || groups > ctx.max_workgroups() {
             anyhow::bail!(
-                "the case does not fit the GPU {}: it needs about {:.1} MiB ({} particles, {} cells of 2h = {} × {} × {}); \
+                "the case does not fit the GPU {}: it needs about {:.1} MiB ({} particles, {} cells of {} m = {} × {} × {}); \
                  {} takes {:.1} MiB where the adapter allows {:.1} MiB per buffer (max_storage_buffer_binding_size {}, max_buffer_size {}) \
                  and {} workgroups per dispatch; run it on the CPU (-cpu) or with a larger dp",
                 ctx.adapter_name(),
                 mib(need),
                 np,
                 ncells,
+                layout.size,
                 dims[0],
                 dims[1],
                 dims[2],
@@ -471,7 +462,7 @@ impl GpuBackend {
             nz: dims[2] as u32,
             two_d: u32::from(scheme.dim == Dim::Two),
             nbody_ids: nmax as u32,
-            inv_cell: (1.0 / (2.0 * scheme.h)) as f32,
+            inv_cell: (1.0 / layout.size) as f32,
             support2: c.support2 as f32,
             eta2: c.eta2 as f32,
             mass_bound: c.mass_bound as f32,
@@ -495,6 +486,8 @@ impl GpuBackend {
             rhop_max: scheme.rhop_out.1 as f32,
             sps_smag: scheme.sps.map_or(0.0, |s| s.smag) as f32,
             sps_blin: scheme.sps.map_or(0.0, |s| s.blin) as f32,
+            reach: layout.reach as u32,
+            pad: [0; 3],
             gravity: vec4(c.gravity, 0.0),
             domain_hi: vec4(hi, 0.0),
             peri_inc: [[0.0; 4]; 3],
@@ -703,6 +696,7 @@ impl GpuBackend {
             adv_primed: false,
             max_dim,
             bytes,
+            layout,
         })
     }
 
@@ -1457,8 +1451,9 @@ fn build_kernels(
 impl Backend for GpuBackend {
     fn label(&self) -> String {
         format!(
-            "GPU (wgpu Vulkan, {}, f32; kernels: {})",
+            "GPU (wgpu Vulkan, {}, f32, {}; kernels: {})",
             self.ctx.adapter_name(),
+            self.layout.label(),
             self.kernels().join(", ")
         )
     }
