@@ -21,9 +21,15 @@
 //!   snap(hi)`); `inner` is the default. Evidence: CaseSloshingLR fills z 0..0.093 at dp 0.004
 //!   from −0.4 (grid 100..123.25) after `full`: GenCase's 5152 fluid = 224 × 23 fills z 101..=123
 //!   (z 100 is the tank's bottom), where `inner` would stop at 122 (224 × 22 = 4928).
+//! - Under a rotation (deltasph's rule: no reference case rotates a fill or redraw box) the
+//!   region is the nodes whose coordinates in the box's own frame lie more than half a dp
+//!   (in world units) inside each face under `inner`, or at most half a dp outside under
+//!   `full`. On an axis-aligned box that is the node range above, up to ties.
 
+use super::matrix::Affine;
 use super::{Painter, Span};
-use crate::case::commands::{BoxLimitMode, ModeFill, NodeType};
+use crate::case::commands::{BoxGeom, BoxLimitMode, ModeFill, NodeType, Xyz};
+use crate::gencase::lattice::Lattice;
 
 /// Whether a node of type `t` may be filled under `mode`.
 fn fillable(mode: ModeFill, t: NodeType) -> bool {
@@ -34,22 +40,115 @@ fn fillable(mode: ModeFill, t: NodeType) -> bool {
     }
 }
 
-/// The fill region of a box with world bounds `lo..hi`: its snapped node range (as `drawbox`
-/// snaps it), without the border nodes under `setboxlimitmode` `inner` (the default).
-pub(super) fn box_span(
-    p: &Painter<'_>,
-    lo: [f64; 3],
-    hi: [f64; 3],
-    limit: BoxLimitMode,
-) -> [Span; 3] {
-    let shrink = i64::from(limit == BoxLimitMode::Inner);
-    std::array::from_fn(|a| {
-        let s = p.snap_range(a, lo[a], hi[a]);
-        Span {
-            lo: s.lo + shrink,
-            hi: s.hi - shrink,
+/// The nodes a `fillbox`, `fillpoint`, `redrawbox` or `redrawnearbox` may change.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Region {
+    /// The node range: the whole region of an axis-aligned box, a bound of a rotated one.
+    span: [Span; 3],
+    /// A rotated box: the inverse matrix and the box's own bounds, moved by the half dp of the
+    /// limit mode along each axis.
+    rotated: Option<(Affine, Xyz, Xyz)>,
+}
+
+impl Region {
+    /// Every node.
+    pub(super) fn whole() -> Region {
+        Region {
+            span: [Span {
+                lo: i64::MIN / 2,
+                hi: i64::MAX / 2,
+            }; 3],
+            rotated: None,
         }
-    })
+    }
+
+    /// The region of box `g` under matrix `m` and `setboxlimitmode` `limit`: for an
+    /// axis-aligned matrix its snapped node range (as `drawbox` snaps it), without the border
+    /// nodes under `inner` (the default); under a rotation, the module's rule. Errors for a
+    /// matrix that flattens the box (a zero scale).
+    pub(super) fn of_box(
+        p: &Painter<'_>,
+        m: &Affine,
+        g: &BoxGeom,
+        limit: BoxLimitMode,
+    ) -> Result<Region, String> {
+        let far: Xyz = std::array::from_fn(|k| g.point[k] + g.size[k]);
+        if m.is_axis_aligned() {
+            let (a, b) = (m.apply(g.point), m.apply(far));
+            let shrink = i64::from(limit == BoxLimitMode::Inner);
+            let span = std::array::from_fn(|k| {
+                let s = p.snap_range(k, a[k].min(b[k]), a[k].max(b[k]));
+                Span {
+                    lo: s.lo + shrink,
+                    hi: s.hi - shrink,
+                }
+            });
+            return Ok(Region {
+                span,
+                rotated: None,
+            });
+        }
+        let inv = m
+            .inverse()
+            .ok_or("a box under a matrix with a zero scale has no inside")?;
+        let sign = if limit == BoxLimitMode::Inner {
+            1.0
+        } else {
+            -1.0
+        };
+        let margin: Xyz = std::array::from_fn(|k| sign * 0.5 * p.lat.dp / m.axis_scale(k));
+        let lo: Xyz = std::array::from_fn(|k| g.point[k].min(far[k]) + margin[k]);
+        let hi: Xyz = std::array::from_fn(|k| g.point[k].max(far[k]) - margin[k]);
+        let corners: Vec<Xyz> = (0..8)
+            .map(|n| {
+                m.apply(std::array::from_fn(|a| {
+                    if n >> a & 1 == 1 {
+                        hi[a]
+                    } else {
+                        lo[a]
+                    }
+                }))
+            })
+            .collect();
+        let span = std::array::from_fn(|k| {
+            let (mn, mx) = corners
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+                    (a.min(c[k]), b.max(c[k]))
+                });
+            Span {
+                lo: p.lat.grid_coord(k, mn).floor() as i64,
+                hi: p.lat.grid_coord(k, mx).ceil() as i64,
+            }
+        });
+        Ok(Region {
+            span,
+            rotated: Some((inv, lo, hi)),
+        })
+    }
+
+    /// Whether the region is a rotated box's (deltasph's rule).
+    pub(super) fn is_rotated(&self) -> bool {
+        self.rotated.is_some()
+    }
+
+    /// Whether node `n` (of the lattice) lies in the region.
+    pub(super) fn contains(&self, lat: &Lattice, n: [usize; 3]) -> bool {
+        let in_span = (0..3).all(|a| (self.span[a].lo..=self.span[a].hi).contains(&(n[a] as i64)));
+        in_span
+            && self.rotated.as_ref().is_none_or(|(inv, lo, hi)| {
+                let q = inv.apply(lat.position(n));
+                (0..3).all(|a| q[a] >= lo[a] && q[a] <= hi[a])
+            })
+    }
+
+    /// The node range clipped to a lattice of `dims` nodes per axis.
+    fn clipped(&self, dims: [usize; 3]) -> [Span; 3] {
+        std::array::from_fn(|a| Span {
+            lo: self.span[a].lo.max(0),
+            hi: self.span[a].hi.min(dims[a] as i64 - 1),
+        })
+    }
 }
 
 /// What a flood fill did, so that a seed that fills nothing or leaks out of the geometry is
@@ -70,15 +169,14 @@ pub(super) fn flood(
     p: &mut Painter<'_>,
     seed: [f64; 3],
     mode: ModeFill,
-    region: [Span; 3],
+    region: &Region,
 ) -> FloodOutcome {
     let dims = p.lat.dims;
-    let region: [Span; 3] = std::array::from_fn(|a| Span {
-        lo: region[a].lo.max(0),
-        hi: region[a].hi.min(dims[a] as i64 - 1),
-    });
+    let span = region.clipped(dims);
     let s: [i64; 3] = std::array::from_fn(|a| p.snap(a, seed[a]));
-    if (0..3).any(|a| s[a] < region[a].lo || s[a] > region[a].hi) {
+    if (0..3).any(|a| s[a] < span[a].lo || s[a] > span[a].hi)
+        || !region.contains(p.lat, s.map(|v| v as usize))
+    {
         return FloodOutcome::SeedOutside;
     }
     let start = p.lat.index(s.map(|v| v as usize));
@@ -99,7 +197,12 @@ pub(super) fn flood(
         for a in 0..3 {
             for up in [false, true] {
                 let c = n[a] as i64 + if up { 1 } else { -1 };
-                if c < region[a].lo || c > region[a].hi {
+                if c < span[a].lo || c > span[a].hi {
+                    continue;
+                }
+                let mut m = n;
+                m[a] = c as usize;
+                if !region.contains(p.lat, m) {
                     continue;
                 }
                 let next = if up {

@@ -62,7 +62,7 @@
 
 use crate::case::commands::{BoxFill, BoxGeom, Command, DrawMode, Faces, NodeType, Xyz};
 
-use super::boxes::layer_bounds;
+use super::boxes::layer_bounds_by_axis;
 
 use super::matrix::Affine;
 use super::shapes::open_offsets;
@@ -388,9 +388,8 @@ fn sweep(line: &[Xyz], e: Xyz, dp: f64, out: &mut Vec<Xyz>) {
     }
 }
 
-/// The free particles of a solid drawbox (axis-aligned, no `<layers>`): the grid of
-/// ⌊L/dp + ½⌋ (at least 1) even intervals along each edge of length L, corners and faces
-/// included; an edge of zero length gives one plane.
+/// The free particles of a solid drawbox (no `<layers>`): the grid of [`box_grid`], corners
+/// and faces included; an edge of zero length gives one plane.
 fn solid_box(
     lat: &Lattice,
     m: &Affine,
@@ -398,34 +397,30 @@ fn solid_box(
     geom: &BoxGeom,
     vdps: &[f64],
 ) -> Result<Vec<Xyz>, String> {
-    if !fill.solid || vdps != [0.0] || !m.is_axis_aligned() {
+    if !fill.solid || vdps != [0.0] {
         return Err(
-            "free drawing of a solid drawbox is implemented axis-aligned, and with <layers> \
-             in face mode only"
-                .into(),
+            "free drawing of a solid drawbox with <layers> is implemented in face mode only".into(),
         );
     }
-    let a = m.apply(geom.point);
-    let b = m.apply(std::array::from_fn(|k| geom.point[k] + geom.size[k]));
-    let lo: Xyz = std::array::from_fn(|k| a[k].min(b[k]));
-    let hi: Xyz = std::array::from_fn(|k| a[k].max(b[k]));
-    let [xs, ys, zs] = box_grid(lat, lo, hi);
+    let (lo, hi) = local_bounds(geom);
+    let [xs, ys, zs] = box_grid(lat, m, lo, hi)?;
     let mut out = Vec::with_capacity(xs.len() * ys.len() * zs.len());
     for &x in &xs {
         for &y in &ys {
-            out.extend(zs.iter().map(|&z| [x, y, z]));
+            out.extend(zs.iter().map(|&z| to_world(lat, m, [x, y, z])));
         }
     }
     Ok(out)
 }
 
 /// The free particles of a face-mode drawbox (a face fill in any draw mode, or a solid fill in
-/// face mode: its six faces), axis-aligned, with `<layers>`: per layer offset v, the box's
-/// bounds moved as lattice drawing moves them ([`layer_bounds`]: each drawn face v·dp along its
-/// outward normal, the others kept), then the grid of [`solid_box`] on those bounds restricted
-/// to the drawn faces, a point shared by two faces once. In 2D the faces are cut by the plane
-/// y = `data2dposy`, which leaves the drawn sides of the x–z rectangle (front and back never
-/// cross it). deltasph's rule, the face analogue of the solid box's grid and of the layered
+/// face mode: its six faces), with `<layers>`, all in the box's own coordinates: per layer
+/// offset v, the box's bounds moved as lattice drawing moves them ([`layer_bounds_by_axis`]:
+/// each drawn face v·dp along its outward normal in world units, the others kept), then the
+/// grid of [`box_grid`] on those bounds restricted to the drawn faces, a point shared by two
+/// faces once, and the points transformed. In 2D the faces are cut by the plane y =
+/// `data2dposy`, which leaves the drawn sides of the x–z rectangle (front and back never cross
+/// it). deltasph's rule, the face analogue of the solid box's grid and of the layered
 /// extrusions' mitred offsets: no GenCase v5.0 reference generates such a box (CaseFlexibleObstacle,
 /// the corpus' one use, stops in GenCase v5.0 on a later element).
 fn face_box(
@@ -435,38 +430,27 @@ fn face_box(
     geom: &BoxGeom,
     vdps: &[f64],
 ) -> Result<Vec<Xyz>, String> {
-    if !m.is_axis_aligned() {
-        return Err("free drawing of a drawbox under a rotation is not implemented".into());
-    }
-    let a = m.apply(geom.point);
-    let b = m.apply(std::array::from_fn(|k| geom.point[k] + geom.size[k]));
-    let lo: Xyz = std::array::from_fn(|k| a[k].min(b[k]));
-    let hi: Xyz = std::array::from_fn(|k| a[k].max(b[k]));
-    // A mirroring scale swaps a pair of faces: `left` is then the box's high-x side.
-    let mut faces = if fill.solid { Faces::ALL } else { fill.faces };
-    for (k, low, high) in FACE_AXES {
-        if m.0[k][k] < 0.0 {
-            let (l, h) = (faces.contains(low), faces.contains(high));
-            faces = Faces(faces.0 & !(low.0 | high.0));
-            if l {
-                faces = faces | high;
-            }
-            if h {
-                faces = faces | low;
-            }
-        }
-    }
+    let (lo, hi) = local_bounds(geom);
+    let faces = if fill.solid { Faces::ALL } else { fill.faces };
     let fill = BoxFill {
         solid: false,
         faces,
     };
     let mut out = Vec::new();
     for &v in vdps {
-        let (l, h) = layer_bounds(fill, lo, hi, v * lat.dp);
+        let d: Xyz = std::array::from_fn(|k| {
+            let scale = m.axis_scale(k);
+            if scale > 0.0 {
+                v * lat.dp / scale
+            } else {
+                0.0
+            }
+        });
+        let (l, h) = layer_bounds_by_axis(fill, lo, hi, d);
         if (0..3).any(|k| h[k] < l[k]) {
             continue;
         }
-        let grid = box_grid(lat, l, h);
+        let grid = box_grid(lat, m, l, h)?;
         // The drawn faces as (axis, index on it); a point lies on face f when its index on
         // f's axis is f's; it is put by the first drawn face it lies on.
         let drawn: Vec<(usize, usize)> = FACE_AXES
@@ -495,7 +479,7 @@ fn face_box(
                     x[k] = grid[k][i];
                     x[u] = xu;
                     x[w] = xw;
-                    out.push(x);
+                    out.push(to_world(lat, m, x));
                 }
             }
         }
@@ -503,21 +487,45 @@ fn face_box(
     Ok(out)
 }
 
-/// The coordinates of the free grid of the box `lo..hi` along each axis: ⌊L/dp + ½⌋ even
-/// intervals (at least one), both ends included; one value on an axis of zero length, and the
-/// plane's y on the y axis of a 2D case.
-fn box_grid(lat: &Lattice, lo: Xyz, hi: Xyz) -> [Vec<f64>; 3] {
-    std::array::from_fn(|k| {
-        if lat.data2d && k == 1 {
-            return vec![lat.origin[1]];
-        }
+/// A box's bounds in its own coordinates, low and high per axis.
+fn local_bounds(geom: &BoxGeom) -> (Xyz, Xyz) {
+    let far: Xyz = std::array::from_fn(|k| geom.point[k] + geom.size[k]);
+    (
+        std::array::from_fn(|k| geom.point[k].min(far[k])),
+        std::array::from_fn(|k| geom.point[k].max(far[k])),
+    )
+}
+
+/// The coordinates, in the box's own frame, of the free grid of the box `lo..hi` under `m`
+/// along each axis: ⌊L/dp + ½⌋ even intervals (at least one) of the edge's world length L,
+/// both ends included; one value on an axis of zero length, and on the y axis of a 2D case
+/// (whose points [`to_world`] puts on the plane). In 2D the matrix must keep the box's y axis
+/// along y, so that its x–z rectangle stays in the plane.
+fn box_grid(lat: &Lattice, m: &Affine, lo: Xyz, hi: Xyz) -> Result<[Vec<f64>; 3], String> {
+    let l = &m.0;
+    if lat.data2d && (l[0][1] != 0.0 || l[2][1] != 0.0 || l[1][0] != 0.0 || l[1][2] != 0.0) {
+        return Err(
+            "a free drawbox in a 2D case under a rotation that turns it out of the x-z plane"
+                .into(),
+        );
+    }
+    Ok(std::array::from_fn(|k| {
         let len = hi[k] - lo[k];
-        if len == 0.0 {
+        if (lat.data2d && k == 1) || len == 0.0 {
             return vec![lo[k]];
         }
-        let n = intervals(len, lat.dp);
+        let n = intervals(len * m.axis_scale(k), lat.dp);
         (0..=n).map(|i| lo[k] + len * i as f64 / n as f64).collect()
-    })
+    }))
+}
+
+/// The world position of a point of a box's own frame; in 2D on the plane.
+fn to_world(lat: &Lattice, m: &Affine, q: Xyz) -> Xyz {
+    let mut x = m.apply(q);
+    if lat.data2d {
+        x[1] = lat.origin[1];
+    }
+    x
 }
 
 /// The box axes with their low and high faces.
@@ -835,8 +843,13 @@ impl FreeParticles {
 
 /// The notice owed to a free-drawn command whose rule is deltasph's own (no GenCase reference
 /// output draws it), once per run and kind: its start identifies it, the whole states the rule.
-pub(super) fn own_rule(c: &Command, mode: DrawMode) -> Option<&'static str> {
+pub(super) fn own_rule(c: &Command, mode: DrawMode, m: &Affine) -> Option<&'static str> {
     match c {
+        Command::DrawBox { .. } if !m.is_axis_aligned() => Some(
+            "free drawing of a drawbox under a rotation follows deltasph's rule (no GenCase \
+             reference turns one): the box's grid taken in its own frame, ⌊L/dp + ½⌋ even \
+             intervals of each edge's world length L, then turned",
+        ),
         Command::DrawBox { fill, .. } if !fill.solid || mode == DrawMode::Face => Some(
             "free drawing of a face-mode drawbox follows deltasph's rule (no GenCase reference \
              draws one): per layer, the drawn faces of the box's layer bounds as a grid of \

@@ -84,6 +84,36 @@ impl Affine {
         })
     }
 
+    /// The length of the image of a unit step along local axis `k`: the matrix' scale along it.
+    pub fn axis_scale(&self, k: usize) -> f64 {
+        (0..3).map(|r| self.0[r][k].powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// The inverse transform, or `None` when the linear part is singular (a zero scale).
+    pub fn inverse(&self) -> Option<Affine> {
+        let a = &self.0;
+        let m = |r: usize, c: usize| a[r][c];
+        let cof = |r: usize, c: usize| {
+            let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+            let (c1, c2) = ((c + 1) % 3, (c + 2) % 3);
+            m(r1, c1) * m(r2, c2) - m(r1, c2) * m(r2, c1)
+        };
+        let det: f64 = (0..3).map(|c| m(0, c) * cof(0, c)).sum();
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let mut out = [[0.0; 4]; 3];
+        for (r, row) in out.iter_mut().enumerate() {
+            for (c, cell) in row.iter_mut().take(3).enumerate() {
+                *cell = cof(c, r) / det;
+            }
+        }
+        for row in out.iter_mut() {
+            row[3] = -(0..3).map(|k| row[k] * a[k][3]).sum::<f64>();
+        }
+        Some(Affine(out))
+    }
+
     /// Whether the linear part is diagonal (translations and scalings only), so boxes stay
     /// axis-aligned.
     pub fn is_axis_aligned(&self) -> bool {
@@ -94,6 +124,24 @@ impl Affine {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_inverse_undoes_a_rotated_scaled_move() {
+        let m = Affine::translation([1.0, -2.0, 0.5])
+            .then_local(&Affine::rotation(30.0, [1.0, 2.0, 3.0]))
+            .then_local(&Affine::scaling([2.0, 0.5, -1.5]));
+        let inv = m.inverse().expect("invertible");
+        for p in [[0.3, -0.7, 2.0], [0.0; 3], [-5.0, 4.0, 1.0]] {
+            let back = inv.apply(m.apply(p));
+            assert!(
+                (0..3).all(|k| (back[k] - p[k]).abs() < 1e-12),
+                "{p:?} → {back:?}"
+            );
+        }
+        assert!((m.axis_scale(0) - 2.0).abs() < 1e-12);
+        assert!((m.axis_scale(2) - 1.5).abs() < 1e-12);
+        assert_eq!(Affine::scaling([1.0, 0.0, 1.0]).inverse(), None);
+    }
 
     #[test]
     fn post_multiplies_like_opengl() {

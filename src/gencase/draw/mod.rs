@@ -270,6 +270,11 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             path: at.path.clone(),
             why: why.to_string(),
         };
+        let invalid = |message: &str| GenError::Invalid {
+            pos: at.pos,
+            path: at.path.clone(),
+            message: format!("{}: {message}", command_name(&at.command)),
+        };
         if at.command.draws() {
             if st.free {
                 free_draw(
@@ -443,27 +448,31 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 geom,
             } => {
                 check_modefill(*mode).map_err(|w| unimpl(&w))?;
-                if !st.matrix.is_axis_aligned() {
-                    return Err(unimpl("a fill box under a rotation is not implemented"));
-                }
-                let (lo, hi) = world_box(&st.matrix, geom);
                 let (t, m) = fill_paint(&st.mk, mk);
                 let mut p = painter(lat, t, &m, at)?;
-                let region = fill::box_span(&p, lo, hi, st.boxlimit);
-                let outcome = fill::flood(&mut p, st.matrix.apply(*seed), *mode, region);
+                let region = fill::Region::of_box(&p, &st.matrix, geom, st.boxlimit)
+                    .map_err(|w| invalid(&w))?;
+                rotated_box_notice(&mut notices, at, &region);
+                let outcome = fill::flood(&mut p, st.matrix.apply(*seed), *mode, &region);
                 notices.extend(fill_notice(at, *seed, outcome, false));
             }
             C::FillPoint { seed, mode, mk } => {
                 check_modefill(*mode).map_err(|w| unimpl(&w))?;
                 let (t, m) = fill_paint(&st.mk, mk);
                 let mut p = painter(lat, t, &m, at)?;
-                let outcome = fill::flood(&mut p, st.matrix.apply(*seed), *mode, whole());
+                let outcome = fill::flood(
+                    &mut p,
+                    st.matrix.apply(*seed),
+                    *mode,
+                    &fill::Region::whole(),
+                );
                 notices.extend(fill_notice(at, *seed, outcome, true));
             }
             C::FillVoidPoint(seed) => {
                 let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                 let mode = crate::case::commands::ModeFill::VOID;
-                let outcome = fill::flood(&mut p, st.matrix.apply(*seed), mode, whole());
+                let outcome =
+                    fill::flood(&mut p, st.matrix.apply(*seed), mode, &fill::Region::whole());
                 notices.extend(fill_notice(at, *seed, outcome, true));
             }
             C::Redraw(sel) => {
@@ -472,8 +481,10 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             }
             C::RedrawBox { mk, geom } => {
                 let mut p = painter(lat, st.mk.current, &st.mk, at)?;
-                let region = region_box(&p, &st, geom).map_err(|w| unimpl(&w))?;
-                redraw::redraw(&mut p, mk, Some(region));
+                let region = fill::Region::of_box(&p, &st.matrix, geom, st.boxlimit)
+                    .map_err(|w| invalid(&w))?;
+                rotated_box_notice(&mut notices, at, &region);
+                redraw::redraw(&mut p, mk, Some(&region));
             }
             C::RedrawNear(r) => {
                 let mut p = painter(lat, st.mk.current, &st.mk, at)?;
@@ -481,8 +492,10 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             }
             C::RedrawNearBox { near, geom } => {
                 let mut p = painter(lat, st.mk.current, &st.mk, at)?;
-                let region = region_box(&p, &st, geom).map_err(|w| unimpl(&w))?;
-                redraw::redraw_near(&mut p, near, Some(region));
+                let region = fill::Region::of_box(&p, &st.matrix, geom, st.boxlimit)
+                    .map_err(|w| invalid(&w))?;
+                rotated_box_notice(&mut notices, at, &region);
+                redraw::redraw_near(&mut p, near, Some(&region));
             }
             C::DrawFile(f) => {
                 if f.polyselec.is_some() && f.advanced {
@@ -753,7 +766,7 @@ fn free_draw(
     let mut p = painter(lat, st.mk.current, &st.mk, at)?;
     free::paint_near(&mut p, &pts);
     let (kind, mk) = p.paint;
-    if let Some(rule) = free::own_rule(&at.command, st.mode) {
+    if let Some(rule) = free::own_rule(&at.command, st.mode, &st.matrix) {
         let kind_of = |m: &str| m.split(" follows").next().map(str::to_owned);
         if !notices.iter().any(|n| kind_of(&n.message) == kind_of(rule)) {
             notices.push(Notice {
@@ -1039,13 +1052,6 @@ fn star_notice(at: &CommandAt) -> Notice {
 }
 
 /// A region covering any lattice.
-fn whole() -> [Span; 3] {
-    [Span {
-        lo: i64::MIN / 2,
-        hi: i64::MAX / 2,
-    }; 3]
-}
-
 fn check_modefill(mode: crate::case::commands::ModeFill) -> Result<(), String> {
     if mode.contains(crate::case::commands::ModeFill::BORDER) {
         return Err("<modefill>border</modefill> is not implemented".into());
@@ -1097,6 +1103,25 @@ pub struct Notice {
 
 /// The notice a fill's outcome deserves, if any; `whole_lattice` fills (`fillpoint`,
 /// `fillvoidpoint`) that reach the lattice's edge are not enclosed by the geometry.
+/// The notice owed, once per run and command kind, to a fill or redraw box under a rotation:
+/// its region is deltasph's rule ([`fill::Region::of_box`]).
+fn rotated_box_notice(notices: &mut Vec<Notice>, at: &CommandAt, region: &fill::Region) {
+    let name = command_name(&at.command);
+    let head = format!("{name} under a rotation follows deltasph's rule");
+    if !region.is_rotated() || notices.iter().any(|n| n.message.starts_with(&head)) {
+        return;
+    }
+    notices.push(Notice {
+        pos: at.pos,
+        path: at.path.clone(),
+        message: format!(
+            "{head} (no GenCase reference turns one): the nodes whose coordinates in the box's \
+             frame lie more than half a dp inside each face (setboxlimitmode inner, the default) \
+             or at most half a dp outside (full)"
+        ),
+    });
+}
+
 fn fill_notice(
     at: &CommandAt,
     seed: [f64; 3],
@@ -1156,16 +1181,6 @@ fn painter<'a>(
     })
 }
 
-/// The node range of the region box of `redrawbox`/`redrawnearbox` under the current matrix
-/// and `setboxlimitmode` (see [`redraw`]).
-fn region_box(p: &Painter<'_>, st: &State, geom: &BoxGeom) -> Result<[Span; 3], String> {
-    if !st.matrix.is_axis_aligned() {
-        return Err("a box under a rotation is not implemented".into());
-    }
-    let (lo, hi) = world_box(&st.matrix, geom);
-    Ok(fill::box_span(p, lo, hi, st.boxlimit))
-}
-
 /// The world corners (corner n takes the high bound on axis a when bit a of n is set) of a
 /// box's layer at world offset `d` under any matrix `m`: the layer is taken in the box's own
 /// coordinates ([`boxes::layer_bounds_by_axis`], `d` over `m`'s scale along each axis, so a
@@ -1179,8 +1194,14 @@ fn rotated_layer_corners(
     let far: Xyz = std::array::from_fn(|k| g.point[k] + g.size[k]);
     let lo: Xyz = std::array::from_fn(|k| g.point[k].min(far[k]));
     let hi: Xyz = std::array::from_fn(|k| g.point[k].max(far[k]));
-    let scale: Xyz = std::array::from_fn(|k| (0..3).map(|r| m.0[r][k].powi(2)).sum::<f64>().sqrt());
-    let local: Xyz = std::array::from_fn(|k| if scale[k] > 0.0 { d / scale[k] } else { 0.0 });
+    let local: Xyz = std::array::from_fn(|k| {
+        let scale = m.axis_scale(k);
+        if scale > 0.0 {
+            d / scale
+        } else {
+            0.0
+        }
+    });
     let (lo, hi) = boxes::layer_bounds_by_axis(fill, lo, hi, local);
     std::array::from_fn(|n| {
         m.apply(std::array::from_fn(|a| {

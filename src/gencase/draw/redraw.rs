@@ -10,7 +10,7 @@
 //!
 //! `redrawbox` and `redrawnearbox` do the same as `redraw` and `redrawnear` on the nodes of a
 //! box only (for `redrawnearbox`: the target nodes repainted must be in the box; the border
-//! nodes may lie anywhere). The box's node range is `fillbox`'s ([`super::fill::box_span`]):
+//! nodes may lie anywhere). The box's node range is `fillbox`'s ([`super::fill::Region::of_box`]):
 //! its bounds snapped like `drawbox`'s, without the border nodes under `setboxlimitmode`
 //! `inner` (the default). Applying `setboxlimitmode` to these boxes is deltasph's choice: the
 //! only cases that use them (RedrawComplex, RedrawComplexPeriodic) have boxes whose border
@@ -37,17 +37,13 @@
 //!   down, as the bathymetry corpus cases ask; diagonal neighbours are left out because on a
 //!   slope steeper than 1 they would climb above the bed.
 
-use super::{Painter, Span};
+use super::fill::Region;
+use super::Painter;
 use crate::case::commands::{Faces, MkOverride, NodeType, RedrawNear};
-
-/// Whether node `n` lies in `region` (`None`: everywhere).
-fn in_region(region: Option<[Span; 3]>, n: [usize; 3]) -> bool {
-    region.is_none_or(|r| (0..3).all(|a| (r[a].lo..=r[a].hi).contains(&(n[a] as i64))))
-}
 
 /// Runs `redraw` (`region` = `None`) or `redrawbox` with the painter's paint: every node `sel`
 /// selects in the region is repainted.
-pub(super) fn redraw(p: &mut Painter<'_>, sel: &MkOverride, region: Option<[Span; 3]>) {
+pub(super) fn redraw(p: &mut Painter<'_>, sel: &MkOverride, region: Option<&Region>) {
     let picked = |t: NodeType, mk: u16| match (t, sel.mkfluid, sel.mkbound) {
         (_, None, None) => true,
         (NodeType::Void, ..) => false,
@@ -55,7 +51,9 @@ pub(super) fn redraw(p: &mut Painter<'_>, sel: &MkOverride, region: Option<[Span
         (NodeType::Bound, _, b) => b == Some(u32::from(mk)),
     };
     for idx in 0..p.lat.len() {
-        if picked(p.lat.node_type(idx), p.lat.mk(idx)) && in_region(region, p.lat.node(idx)) {
+        if picked(p.lat.node_type(idx), p.lat.mk(idx))
+            && region.is_none_or(|r| r.contains(p.lat, p.lat.node(idx)))
+        {
             p.paint_index(idx);
         }
     }
@@ -63,7 +61,7 @@ pub(super) fn redraw(p: &mut Painter<'_>, sel: &MkOverride, region: Option<[Span
 
 /// Runs `redrawnear` (`region` = `None`) or `redrawnearbox` `r` with the painter's paint: only
 /// target nodes in the region are repainted.
-pub(super) fn redraw_near(p: &mut Painter<'_>, r: &RedrawNear, region: Option<[Span; 3]>) {
+pub(super) fn redraw_near(p: &mut Painter<'_>, r: &RedrawNear, region: Option<&Region>) {
     let d = p.lat.dims;
     let matches = |lat: &crate::gencase::lattice::Lattice, idx: usize, t, mk: Option<u32>| {
         lat.node_type(idx) == t && mk.is_none_or(|m| u32::from(lat.mk(idx)) == m)
@@ -81,7 +79,7 @@ pub(super) fn redraw_near(p: &mut Painter<'_>, r: &RedrawNear, region: Option<[S
                     for k in range(2) {
                         let q = p.lat.index([i, j, k]);
                         let toward = toward_filter(r.dirfilter, n, [i, j, k]);
-                        let inside = in_region(region, [i, j, k]);
+                        let inside = region.is_none_or(|g| g.contains(p.lat, [i, j, k]));
                         if q != idx && toward && inside && matches(p.lat, q, r.target, r.targetmk) {
                             hits.push(q);
                         }

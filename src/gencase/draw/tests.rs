@@ -1,7 +1,7 @@
 //! Hand-computed node counts of each implemented primitive.
 
 use super::*;
-use crate::case::commands::{BoxFill, Faces, ModeFill};
+use crate::case::commands::{BoxFill, BoxLimitMode, Faces, ModeFill};
 use crate::case::Definition;
 use crate::diag::Pos;
 
@@ -177,6 +177,197 @@ fn fillbox_floods_inside_the_box_border_only() {
     run(&mut l, &p).unwrap();
     let walls = 9usize.pow(3) - 7usize.pow(3);
     assert_eq!(count(&l, NodeType::Fluid, 5), 11usize.pow(3) - 343 - walls);
+}
+
+/// The lattice's nodes of type `t`, as a set of node coordinates.
+fn nodes_of(l: &Lattice, t: NodeType) -> std::collections::BTreeSet<[usize; 3]> {
+    (0..l.len())
+        .filter(|&i| l.node_type(i) == t)
+        .map(|i| l.node(i))
+        .collect()
+}
+
+#[test]
+fn rotated_fillbox_fills_the_nodes_half_a_dp_inside_the_turned_box() {
+    // A box turned 30° about (1, 1, 0) and moved to (1, 1, 1), filled from its centre.
+    let (dp, point, size) = (0.05, [-0.37, -0.23, -0.18], [0.74, 0.46, 0.36]);
+    let (axis, ang, centre) = ([1.0, 1.0, 0.0], 30.0, [1.0; 3]);
+    for (limit, margin) in [
+        (BoxLimitMode::Inner, 0.5 * dp),
+        (BoxLimitMode::Full, -0.5 * dp),
+    ] {
+        let mut l = lattice([0.0; 3], [2.0; 3], dp);
+        let p = prog(vec![
+            Command::SetBoxLimitMode(limit),
+            Command::SetMkFluid(1),
+            Command::Move(centre),
+            Command::Rotate { ang, axis },
+            Command::FillBox {
+                seed: [0.0; 3],
+                mode: ModeFill::VOID,
+                mk: MkOverride::default(),
+                geom: BoxGeom { point, size },
+            },
+        ]);
+        run(&mut l, &p).unwrap();
+        let filled = nodes_of(&l, NodeType::Fluid);
+        // The box's frame of a node: back by the turn the other way about the same axis.
+        let back = Affine::rotation(-ang, axis);
+        let depth = |n: [usize; 3]| -> f64 {
+            let x = l.position(n);
+            let q = back.apply(std::array::from_fn(|k| x[k] - centre[k]));
+            (0..3)
+                .map(|k| (q[k] - point[k]).min(point[k] + size[k] - q[k]))
+                .fold(f64::INFINITY, f64::min)
+        };
+        for i in 0..l.len() {
+            let n = l.node(i);
+            let d = depth(n);
+            if d > margin + 1e-9 {
+                assert!(
+                    filled.contains(&n),
+                    "{limit:?}: {n:?}, {d} inside, is not filled"
+                );
+            } else if d < margin - 1e-9 {
+                assert!(
+                    !filled.contains(&n),
+                    "{limit:?}: {n:?}, {d} inside, is filled"
+                );
+            }
+        }
+        // About the volume of the box less (inner) or plus (full) half a dp per face.
+        let volume: f64 = size.iter().map(|s| s - 2.0 * margin).product();
+        let expected = volume / dp.powi(3);
+        let ratio = filled.len() as f64 / expected;
+        assert!(
+            (0.93..1.07).contains(&ratio),
+            "{limit:?}: {} nodes against {expected:.0}",
+            filled.len()
+        );
+    }
+}
+
+#[test]
+fn fill_and_redraw_boxes_turned_a_quarter_turn_are_the_axis_aligned_boxes() {
+    // A quarter turn about z is not exactly axis-aligned in floating point (cos 90° ≈ 6e-17),
+    // so it takes the rotated rule; the box's bounds are away from half-node ties, so both
+    // rules must pick the same nodes. Local box x 0.12..0.53, y 0.23..0.50, z 0.31..0.64; after
+    // the turn and the move by +1 in x: x 0.50..0.77, y 0.12..0.53, z 0.31..0.64.
+    let turned = |cmd: Command| {
+        vec![
+            Command::Move([1.0, 0.0, 0.0]),
+            Command::Rotate {
+                ang: 90.0,
+                axis: [0.0, 0.0, 1.0],
+            },
+            cmd,
+            Command::MatrixReset,
+        ]
+    };
+    let local = BoxGeom {
+        point: [0.12, 0.23, 0.31],
+        size: [0.41, 0.27, 0.33],
+    };
+    let world = BoxGeom {
+        point: [0.5, 0.12, 0.31],
+        size: [0.27, 0.41, 0.33],
+    };
+    let fill = |geom: BoxGeom, seed: Xyz| Command::FillBox {
+        seed,
+        mode: ModeFill::VOID,
+        mk: MkOverride::default(),
+        geom,
+    };
+    let redraw = |geom: BoxGeom| Command::RedrawBox {
+        mk: MkOverride::default(),
+        geom,
+    };
+    for limit in [BoxLimitMode::Inner, BoxLimitMode::Full] {
+        let head = vec![Command::SetBoxLimitMode(limit), Command::SetMkFluid(1)];
+        // The fill: seeds at the box's centre in its own coordinates.
+        let mut a = lattice([0.0; 3], [1.0; 3], 0.05);
+        let mut cmds = head.clone();
+        cmds.extend(turned(fill(local, [0.325, 0.365, 0.475])));
+        cmds.extend(turned(fill(local, [0.325, 0.365, 0.475])));
+        let out = run(&mut a, &prog(cmds)).unwrap();
+        let own: Vec<_> = out
+            .notices
+            .iter()
+            .filter(|n| {
+                n.message
+                    .starts_with("fillbox under a rotation follows deltasph's rule")
+            })
+            .collect();
+        assert_eq!(
+            own.len(),
+            1,
+            "one notice for the two turned fills: {:?}",
+            out.notices
+        );
+        assert_eq!(own[0].pos.line, 5);
+        let mut b = lattice([0.0; 3], [1.0; 3], 0.05);
+        let mut cmds = head.clone();
+        cmds.push(fill(world, [0.635, 0.325, 0.475]));
+        run(&mut b, &prog(cmds)).unwrap();
+        let (fa, fb) = (nodes_of(&a, NodeType::Fluid), nodes_of(&b, NodeType::Fluid));
+        assert!(fb.len() >= 192, "{limit:?}: {} nodes", fb.len());
+        assert_eq!(fa, fb, "{limit:?}: fillbox");
+        // The redraw: bound nodes everywhere, the box's repainted as fluid.
+        let mut a = lattice([0.0; 3], [1.0; 3], 0.05);
+        let mut cmds = head.clone();
+        cmds.extend([
+            Command::SetMkBound(0),
+            Command::Redraw(MkOverride::default()),
+        ]);
+        cmds.push(Command::SetMkFluid(1));
+        cmds.extend(turned(redraw(local)));
+        run(&mut a, &prog(cmds)).unwrap();
+        let mut b = lattice([0.0; 3], [1.0; 3], 0.05);
+        let mut cmds = head.clone();
+        cmds.extend([
+            Command::SetMkBound(0),
+            Command::Redraw(MkOverride::default()),
+        ]);
+        cmds.push(Command::SetMkFluid(1));
+        cmds.push(redraw(world));
+        run(&mut b, &prog(cmds)).unwrap();
+        assert_eq!(
+            nodes_of(&a, NodeType::Fluid),
+            nodes_of(&b, NodeType::Fluid),
+            "{limit:?}: redrawbox"
+        );
+        assert_eq!(
+            nodes_of(&a, NodeType::Fluid),
+            fb,
+            "{limit:?}: redrawbox against fillbox"
+        );
+    }
+}
+
+#[test]
+fn a_fillbox_under_a_flattening_scale_is_an_error_naming_it() {
+    let mut l = lattice([0.0; 3], [1.0; 3], 0.1);
+    let p = prog(vec![
+        Command::Rotate {
+            ang: 10.0,
+            axis: [0.0, 0.0, 1.0],
+        },
+        Command::Scale([1.0, 0.0, 1.0]),
+        Command::FillBox {
+            seed: [0.5; 3],
+            mode: ModeFill::VOID,
+            mk: MkOverride::default(),
+            geom: BoxGeom {
+                point: [0.1; 3],
+                size: [0.8; 3],
+            },
+        },
+    ]);
+    let e = run(&mut l, &p).unwrap_err().to_string();
+    assert!(
+        e.contains("line 3") && e.contains("fillbox") && e.contains("zero scale"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -680,13 +871,110 @@ fn free_extrusion_layers_are_offset_along_the_strip_normals() {
 }
 
 #[test]
-fn free_drawing_of_other_primitives_is_refused_naming_the_command() {
-    let mut l = lattice([0.0; 3], [1.0; 3], 0.1);
+fn free_boxes_under_a_rotation_are_their_own_grid_turned() {
+    // The same boxes drawn untransformed, then under a move and a turn about (1, 2, 3): the
+    // turned particles are the untransformed ones turned, one for one (a turn keeps every edge's
+    // length, so its grid, and each layer's offset).
+    let geom = ([0.3, 0.2, 0.25], [0.52, 0.33, 0.41]);
+    let faces = BoxFill {
+        solid: false,
+        faces: Faces::LEFT | Faces::TOP | Faces::BACK,
+    };
+    let layered = |fill: BoxFill| Command::DrawBox {
+        fill,
+        geom: BoxGeom {
+            point: geom.0,
+            size: geom.1,
+        },
+        layers: [0.0, 1.0, -2.0]
+            .iter()
+            .map(|&vdp| Layer { vdp, star: false })
+            .collect(),
+    };
+    let m = Affine::translation([1.0; 3]).then_local(&Affine::rotation(25.0, [1.0, 2.0, 3.0]));
+    for (what, cmd) in [
+        ("solid", bx(SOLID, geom.0, geom.1)),
+        ("faces with layers", layered(faces)),
+    ] {
+        let draw = |turn: bool| {
+            let mut l = lattice([-1.0; 3], [3.0; 3], 0.1);
+            let mut cmds = vec![Command::SetFrDrawMode(true), Command::SetMkBound(0)];
+            if turn {
+                cmds.push(Command::Move([1.0; 3]));
+                cmds.push(Command::Rotate {
+                    ang: 25.0,
+                    axis: [1.0, 2.0, 3.0],
+                });
+            }
+            cmds.push(cmd.clone());
+            let out = run(&mut l, &prog(cmds)).unwrap();
+            let own = out.notices.iter().any(|n| {
+                n.message
+                    .contains("drawbox under a rotation follows deltasph's rule")
+            });
+            assert_eq!(own, turn, "{what}: {:?}", out.notices);
+            out.free.iter().map(|f| f.pos).collect::<Vec<Xyz>>()
+        };
+        let (plain, turned) = (draw(false), draw(true));
+        // 6 × 4 × 5 nodes (0.52, 0.33, 0.41 at dp 0.1); the faces: three layers of three faces.
+        if what == "solid" {
+            assert_eq!(plain.len(), 6 * 4 * 5, "{what}");
+        } else {
+            assert!(plain.len() > 3 * 40, "{what}: {}", plain.len());
+        }
+        assert_eq!(turned.len(), plain.len(), "{what}");
+        for (a, b) in plain.iter().zip(&turned) {
+            let want = m.apply(*a);
+            assert!(
+                (0..3).all(|k| (want[k] - b[k]).abs() < 1e-12),
+                "{what}: {a:?} turns to {want:?}, drawn at {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_free_box_of_a_2d_case_turns_in_its_plane() {
+    // A quarter of the way round y: the x–z rectangle 0.4 × 0.3 turned 30°, its 5 × 4 grid
+    // (faces: the 14 points of its outline) on the plane y = 0.
+    let mut l = lattice([-1.0, 0.0, -1.0], [1.0, 0.0, 1.0], 0.1);
     let faces = BoxFill {
         solid: false,
         faces: Faces::ALL,
     };
-    // A rotated face box.
+    for (fill, n) in [(SOLID, 20), (faces, 14)] {
+        let p = prog(vec![
+            Command::SetFrDrawMode(true),
+            Command::SetMkBound(0),
+            Command::Rotate {
+                ang: 30.0,
+                axis: [0.0, 1.0, 0.0],
+            },
+            bx(fill, [0.0, -0.5, 0.0], [0.4, 1.0, 0.3]),
+        ]);
+        let out = run(&mut l, &p).unwrap();
+        let pts: Vec<Xyz> = out.free.iter().map(|f| f.pos).collect();
+        assert_eq!(pts.len(), n, "{fill:?}");
+        let back = Affine::rotation(-30.0, [0.0, 1.0, 0.0]);
+        for x in &pts {
+            assert_eq!(x[1], 0.0);
+            let q = back.apply(*x);
+            assert!(
+                (-1e-12..=0.4 + 1e-12).contains(&q[0]) && (-1e-12..=0.3 + 1e-12).contains(&q[2]),
+                "{fill:?}: {x:?} is off the rectangle"
+            );
+        }
+    }
+}
+
+#[test]
+fn free_drawing_of_other_primitives_is_refused_naming_the_command() {
+    let faces = BoxFill {
+        solid: false,
+        faces: Faces::ALL,
+    };
+    // A face box of a 2D case turned out of its plane.
+    let mut plane = lattice([0.0, 0.0, 0.0], [1.0, 0.0, 1.0], 0.1);
     let p = prog(vec![
         Command::SetFrDrawMode(true),
         Command::SetMkBound(0),
@@ -696,11 +984,12 @@ fn free_drawing_of_other_primitives_is_refused_naming_the_command() {
         },
         bx(faces, [0.1; 3], [0.5; 3]),
     ]);
-    let e = run(&mut l, &p).unwrap_err().to_string();
+    let e = run(&mut plane, &p).unwrap_err().to_string();
     assert!(
-        e.contains("drawbox") && e.contains("line 4") && e.contains("under a rotation"),
+        e.contains("drawbox") && e.contains("line 4") && e.contains("out of the x-z plane"),
         "{e}"
     );
+    let mut l = lattice([0.0; 3], [1.0; 3], 0.1);
     // A sphere in the default (solid) draw mode.
     let p = prog(vec![
         Command::SetFrDrawMode(true),
