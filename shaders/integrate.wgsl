@@ -24,6 +24,44 @@ struct Step {
 // mDBC2's no-penetration velocity corrections (nopen_pass of forces.wgsl; 0: none).
 @group(0) @binding(10) var<storage, read> nopen: array<vec4<f32>>;
 
+// Verlet's Δt chosen on the device (verlet_dt): the step buffer, whose Euler flag the host
+// wrote, completed with Δt, the velocity step and whether Δt was floored (in _pad).
+@group(0) @binding(12) var<storage, read_write> step_out: Step;
+
+// The dt rule's constants (Scheme::cfl, h, cs0, dt_min).
+override DT_CFL: f32 = 0.2;
+override DT_H: f32 = 1.0;
+override DT_CS0: f32 = 1.0;
+override DT_MIN: f32 = 0.0;
+
+// physics::integrate::variable_dt: (Δt, 1 when it is floored at DtMin).
+fn variable_dt(ace_max: f32, vel_max: f32, visc_max: f32) -> vec2<f32> {
+    var dt1 = 3.4e38;
+    if ace_max > 0.0 {
+        dt1 = sqrt(DT_H / ace_max);
+    }
+    let dt2 = DT_H / (max(DT_CS0, 10.0 * vel_max) + DT_H * visc_max);
+    let dt = DT_CFL * min(dt1, dt2);
+    if dt < DT_MIN {
+        return vec2<f32>(DT_MIN, 1.0);
+    }
+    return vec2<f32>(dt, 0.0);
+}
+
+// Δt of a Verlet step from the maxima reduce_max left in red (CpuBackend::dt), written into the
+// step the update then reads: one submission per step, Δt read back with the excluded count.
+@compute @workgroup_size(1)
+fn verlet_dt() {
+    let v = variable_dt(
+        bitcast<f32>(atomicLoad(&red[0])),
+        bitcast<f32>(atomicLoad(&red[1])),
+        bitcast<f32>(atomicLoad(&red[2])),
+    );
+    step_out.dt = v.x;
+    step_out.dt_vel = select(2.0 * v.x, v.x, step_out.euler != 0u);
+    step_out._pad = u32(v.y);
+}
+
 // NoPenetration=1: a corrected axis of a fluid particle moves at vⁿ + δv.
 override NOPEN: bool = false;
 // Advanced shifting: the shifting velocity δu of every particle (xyz).

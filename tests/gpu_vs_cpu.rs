@@ -4,7 +4,7 @@
 //! boundaries, imposed accelerations, particle shifting (each mode), advanced shifting (2D with
 //! ALE, 3D without, each with and without the non-conservative pressure), the SPS turbulence term, mDBC (2D in a rolling tank, 3D with the corrector,
 //! both integrators), mDBC2 (no-slip in the rolling tank, free-slip in 3D with δ-SPH and
-//! shifting).
+//! shifting); and Verlet's Δt chosen on the device, floored at DtMin as the CPU floors it.
 //!
 //! Tolerances: 1e-4·dp in position and 1e-5·ρ0 in density after 100 steps, and 1e-3 relative in
 //! Δt. The GPU computes in f32, the CPU in f64: one f32 rounding of a position relative to the
@@ -663,4 +663,66 @@ fn gpu_and_cpu_exclude_the_same_particles_and_go_on_alike() {
             assert_eq!(n, 2, "{tag}: the two particles leave");
         }
     }
+}
+
+/// Verlet without moving bodies chooses Δt on the device (`verlet_dt`): the step the GPU reports
+/// is the CPU's rule, floored at `DtMin` with the flag set when the rule falls below it, and the
+/// rule's own Δt (f32 against f64: 1e-5 relative) when it does not.
+#[test]
+fn gpu_verlet_chooses_the_cpu_time_step_on_the_device_and_floors_it_at_dtmin() {
+    let Some(ctx) = gpu_context() else {
+        return;
+    };
+    let dir = temp_dir("gpu-dt-floor");
+    let params = scheme_params(1, 2, (1, "0.02"), 1, &[("VerletSteps", "40")]);
+    let (case, s) = processed_setup(&dir, "Tank", &tank_xml(false, 0.01, &params, "", ""));
+    let mut ctx = Some(ctx);
+    for floor in [false, true] {
+        let mut scheme = s.scheme.clone();
+        let mut cpu = CpuBackend::new(scheme.clone(), s.state.clone(), Vec::new(), s.domain);
+        let mut m = CaseMotion::new(&case, &s.bodies).expect("motion");
+        let free = cpu.step(0.0, &mut m).expect("CPU step");
+        assert!(!free.dt_floored);
+        if floor {
+            scheme.dt_min = 3.0 * free.dt;
+        }
+        let mut cpu = CpuBackend::new(scheme.clone(), s.state.clone(), Vec::new(), s.domain);
+        let mut gpu = GpuBackend::with_context(
+            ctx.take()
+                .unwrap_or_else(|| gpu_context().expect("a second GPU context")),
+            scheme.clone(),
+            s.state.clone(),
+            Vec::new(),
+            s.domain,
+        )
+        .expect("the GPU backend starts");
+        assert!(
+            gpu.kernels().iter().any(|k| k == "verlet_dt"),
+            "{:?}",
+            gpu.kernels()
+        );
+        let (mut m_cpu, mut m_gpu) = (
+            CaseMotion::new(&case, &s.bodies).expect("motion"),
+            CaseMotion::new(&case, &s.bodies).expect("motion"),
+        );
+        let (mut t_cpu, mut t_gpu) = (0.0, 0.0);
+        for step in 0..5 {
+            let a = cpu.step(t_cpu, &mut m_cpu).expect("CPU step");
+            let b = gpu.step(t_gpu, &mut m_gpu).expect("GPU step");
+            assert_eq!(a.dt_floored, floor, "step {step}: the CPU's flag");
+            assert_eq!(b.dt_floored, floor, "step {step}: the GPU's flag");
+            if floor {
+                assert_eq!(b.dt, f64::from(scheme.dt_min as f32), "step {step}");
+            }
+            assert!(
+                (a.dt - b.dt).abs() <= 1e-5 * a.dt,
+                "step {step}: GPU Δt {} against the CPU's {}",
+                b.dt,
+                a.dt
+            );
+            t_cpu += a.dt;
+            t_gpu += b.dt;
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,7 +6,9 @@
 //! term a WGSL twin of [`crate::physics::pair`]), the maxima of the dt rule reduced on the
 //! device and read back (three floats per force evaluation), Δt chosen on the host with
 //! [`crate::physics::integrate::variable_dt`], the update of `shaders/integrate.wgsl` with the
-//! exclusion test fused in, and the moving bodies. Only a step that excluded particles reads the
+//! exclusion test fused in, and the moving bodies. A Verlet case without moving bodies chooses
+//! Δt on the device instead (`verlet_dt`, the same rule in f32) and runs its step in one
+//! submission, Δt read back with the excluded count: one wait per step instead of two. Only a step that excluded particles reads the
 //! state back, removes them and uploads the rest.
 //!
 //! Positions are stored relative to the domain origin (the grid's corner), in f32. Which terms
@@ -157,6 +159,8 @@ struct Kernels {
     bound: Kernel,
     reduce: Kernel,
     verlet: Option<Kernel>,
+    /// Verlet without moving bodies and with a variable Δt: Δt chosen on the device.
+    verlet_dt: Option<Kernel>,
     predict: Option<Kernel>,
     correct: Option<Kernel>,
     bodies: Option<Kernel>,
@@ -570,7 +574,15 @@ impl GpuBackend {
             fsn: storage(&ctx, "surface normals", 16 * adv_len),
             adv_vel: storage(&ctx, "shifting velocities", 16 * adv_len),
             params: uniform(&ctx, "params", bytemuck::bytes_of(&params)),
-            step: uniform(&ctx, "step", bytemuck::bytes_of(&GpuStep::zeroed())),
+            step: ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("step"),
+                size: std::mem::size_of::<GpuStep>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM
+                    | wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::COPY_DST
+                    | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
             staging: ctx.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("step readback"),
                 size: 3 * RED_BYTES,
@@ -910,12 +922,60 @@ impl GpuBackend {
         }
     }
 
+    /// A Verlet step in one submission, for a case without moving bodies (whose poses at the
+    /// step's end need Δt on the host before the update): Δt is chosen on the device by
+    /// `verlet_dt` from the reduction (or written by the host when prescribed) and read back
+    /// with the excluded count, one wait per step instead of two.
+    fn step_verlet_fused(&mut self, time: f64, steps: u32) -> anyhow::Result<(f64, bool, u32)> {
+        self.write_accinputs(time);
+        let fixed = self.scheme.fixed_dt(time);
+        let dt0 = fixed.unwrap_or(0.0);
+        let (euler, dt_vel) = super::verlet_substep(&mut self.verlet_step, steps, dt0);
+        let step = GpuStep {
+            dt: dt0 as f32,
+            dt_vel: dt_vel as f32,
+            euler: u32::from(euler),
+            pad: 0,
+        };
+        self.ctx
+            .queue
+            .write_buffer(&self.buf.step, 0, bytemuck::bytes_of(&step));
+        let mut enc = self.encoder();
+        enc.clear_buffer(&self.buf.red, 0, None);
+        self.record_sort(&mut enc);
+        self.record_forces(&mut enc, 0, true, Stage::Other);
+        if fixed.is_none() {
+            let k = self.k.verlet_dt.as_ref().context("the Δt kernel")?;
+            self.timer.dispatch(&mut enc, k, 1, self.max_dim);
+        }
+        let verlet = self.k.verlet.as_ref().context("the Verlet kernel")?;
+        self.timer.dispatch(&mut enc, verlet, self.n, self.max_dim);
+        let bytes = std::mem::size_of::<GpuStep>() as u64;
+        enc.copy_buffer_to_buffer(&self.buf.step, 0, &self.buf.staging, RED_BYTES, bytes);
+        enc.copy_buffer_to_buffer(
+            &self.buf.red,
+            0,
+            &self.buf.staging,
+            2 * RED_BYTES,
+            RED_BYTES,
+        );
+        let red = self.submit_and_read(enc, "step")?;
+        let (dt, floored) = match fixed {
+            Some(dt) => (dt, false),
+            None => (f64::from(f32::from_bits(red[1][0])), red[1][3] != 0),
+        };
+        Ok((dt, floored, red[2][3]))
+    }
+
     fn step_verlet(
         &mut self,
         time: f64,
         steps: u32,
         motion: &mut dyn PoseSource,
     ) -> anyhow::Result<(f64, bool, u32)> {
+        if self.nbodies == 0 {
+            return self.step_verlet_fused(time, steps);
+        }
         self.write_accinputs(time);
         let mut enc = self.encoder();
         enc.clear_buffer(&self.buf.red, 0, None);
@@ -1193,6 +1253,7 @@ impl Kernels {
             Some(&self.bound),
             Some(&self.reduce),
             self.verlet.as_ref(),
+            self.verlet_dt.as_ref(),
             self.predict.as_ref(),
             self.correct.as_ref(),
             self.bodies.as_ref(),
@@ -1393,6 +1454,27 @@ fn build_kernels(
             Some(ik("symplectic_correct")?),
         ),
     };
+    let device_dt = matches!(scheme.integrator, Integrator::Verlet { .. })
+        && !with_bodies
+        && scheme.fixed_dt(0.0).is_none();
+    let verlet_dt = if device_dt {
+        Some(kernels::kernel(
+            ctx,
+            &integ,
+            "verlet_dt",
+            "verlet_dt".into(),
+            1,
+            &[
+                ("DT_CFL", scheme.cfl),
+                ("DT_H", scheme.h),
+                ("DT_CS0", scheme.cs0),
+                ("DT_MIN", scheme.dt_min),
+            ],
+            &[(7, Write, &b.red), (12, Write, &b.step)],
+        )?)
+    } else {
+        None
+    };
     let bodies = if with_bodies {
         let m = module(
             ctx,
@@ -1442,6 +1524,7 @@ fn build_kernels(
         bound,
         reduce,
         verlet,
+        verlet_dt,
         predict,
         correct,
         bodies,
