@@ -801,6 +801,11 @@ impl GpuBackend {
         }
         t.dispatch(enc, &self.k.bound, nb, md);
         t.dispatch(enc, &self.k.reduce, n, md);
+        self.record_result_copy(enc, slot);
+    }
+
+    /// Records the copy of the reduction results into result slot `slot` of the staging buffer.
+    fn record_result_copy(&self, enc: &mut wgpu::CommandEncoder, slot: u64) {
         enc.copy_buffer_to_buffer(
             &self.buf.red,
             0,
@@ -952,13 +957,7 @@ impl GpuBackend {
         self.timer.dispatch(&mut enc, verlet, self.n, self.max_dim);
         let bytes = std::mem::size_of::<GpuStep>() as u64;
         enc.copy_buffer_to_buffer(&self.buf.step, 0, &self.buf.staging, RED_BYTES, bytes);
-        enc.copy_buffer_to_buffer(
-            &self.buf.red,
-            0,
-            &self.buf.staging,
-            2 * RED_BYTES,
-            RED_BYTES,
-        );
+        self.record_result_copy(&mut enc, 2);
         let red = self.submit_and_read(enc, "step")?;
         let (dt, floored) = match fixed {
             Some(dt) => (dt, false),
@@ -999,13 +998,7 @@ impl GpuBackend {
         let verlet = self.k.verlet.as_ref().context("the Verlet kernel")?;
         self.timer.dispatch(&mut enc, verlet, self.n, self.max_dim);
         self.record_bodies(&mut enc);
-        enc.copy_buffer_to_buffer(
-            &self.buf.red,
-            0,
-            &self.buf.staging,
-            2 * RED_BYTES,
-            RED_BYTES,
-        );
+        self.record_result_copy(&mut enc, 2);
         let red = self.submit_and_read(enc, "update")?;
         Ok((dt, floored, red[2][3]))
     }
@@ -1040,13 +1033,7 @@ impl GpuBackend {
         let correct = self.k.correct.as_ref().context("the corrector kernel")?;
         self.timer.dispatch(&mut enc, correct, self.n, self.max_dim);
         self.record_bodies(&mut enc);
-        enc.copy_buffer_to_buffer(
-            &self.buf.red,
-            0,
-            &self.buf.staging,
-            2 * RED_BYTES,
-            RED_BYTES,
-        );
+        self.record_result_copy(&mut enc, 2);
         let red = self.submit_and_read(enc, "step")?;
         self.adv_primed = self.k.adv.is_some();
         let (dt_p, floored_p) = self.dt_from(&red[0], time);

@@ -48,6 +48,16 @@ pub(super) fn bx(fill: BoxFill, point: Xyz, size: Xyz) -> Command {
     }
 }
 
+/// `fillbox` of void nodes from `seed`, bounded by the box at `point` of `size`.
+pub(super) fn void_fill(seed: Xyz, point: Xyz, size: Xyz) -> Command {
+    Command::FillBox {
+        seed,
+        mode: ModeFill::VOID,
+        mk: MkOverride::default(),
+        geom: BoxGeom { point, size },
+    }
+}
+
 /// `<boxfill>solid</boxfill>`.
 pub(super) const SOLID: BoxFill = BoxFill {
     solid: true,
@@ -153,15 +163,7 @@ fn fillbox_floods_inside_the_box_border_only() {
         Command::SetMkBound(0),
         bx(walls, [0.1; 3], [0.8; 3]),
         Command::SetMkFluid(2),
-        Command::FillBox {
-            seed: [0.5; 3],
-            mode: ModeFill::VOID,
-            mk: MkOverride::default(),
-            geom: BoxGeom {
-                point: [0.1; 3],
-                size: [0.8; 3],
-            },
-        },
+        void_fill([0.5; 3], [0.1; 3], [0.8; 3]),
     ]);
     run(&mut l, &p).unwrap();
     assert_eq!(count(&l, NodeType::Fluid, 2), 343);
@@ -272,12 +274,7 @@ fn fill_and_redraw_boxes_turned_a_quarter_turn_are_the_axis_aligned_boxes() {
         point: [0.5, 0.12, 0.31],
         size: [0.27, 0.41, 0.33],
     };
-    let fill = |geom: BoxGeom, seed: Xyz| Command::FillBox {
-        seed,
-        mode: ModeFill::VOID,
-        mk: MkOverride::default(),
-        geom,
-    };
+    let fill = |geom: BoxGeom, seed: Xyz| void_fill(seed, geom.point, geom.size);
     let redraw = |geom: BoxGeom| Command::RedrawBox {
         mk: MkOverride::default(),
         geom,
@@ -313,34 +310,21 @@ fn fill_and_redraw_boxes_turned_a_quarter_turn_are_the_axis_aligned_boxes() {
         assert!(fb.len() >= 192, "{limit:?}: {} nodes", fb.len());
         assert_eq!(fa, fb, "{limit:?}: fillbox");
         // The redraw: bound nodes everywhere, the box's repainted as fluid.
-        let mut a = lattice([0.0; 3], [1.0; 3], 0.05);
-        let mut cmds = head.clone();
-        cmds.extend([
-            Command::SetMkBound(0),
-            Command::Redraw(MkOverride::default()),
-        ]);
-        cmds.push(Command::SetMkFluid(1));
-        cmds.extend(turned(redraw(local)));
-        run(&mut a, &prog(cmds)).unwrap();
-        let mut b = lattice([0.0; 3], [1.0; 3], 0.05);
-        let mut cmds = head.clone();
-        cmds.extend([
-            Command::SetMkBound(0),
-            Command::Redraw(MkOverride::default()),
-        ]);
-        cmds.push(Command::SetMkFluid(1));
-        cmds.push(redraw(world));
-        run(&mut b, &prog(cmds)).unwrap();
-        assert_eq!(
-            nodes_of(&a, NodeType::Fluid),
-            nodes_of(&b, NodeType::Fluid),
-            "{limit:?}: redrawbox"
-        );
-        assert_eq!(
-            nodes_of(&a, NodeType::Fluid),
-            fb,
-            "{limit:?}: redrawbox against fillbox"
-        );
+        let repainted = |tail: Vec<Command>| {
+            let mut l = lattice([0.0; 3], [1.0; 3], 0.05);
+            let mut cmds = head.clone();
+            cmds.extend([
+                Command::SetMkBound(0),
+                Command::Redraw(MkOverride::default()),
+                Command::SetMkFluid(1),
+            ]);
+            cmds.extend(tail);
+            run(&mut l, &prog(cmds)).unwrap();
+            nodes_of(&l, NodeType::Fluid)
+        };
+        let ra = repainted(turned(redraw(local)));
+        assert_eq!(ra, repainted(vec![redraw(world)]), "{limit:?}: redrawbox");
+        assert_eq!(ra, fb, "{limit:?}: redrawbox against fillbox");
     }
 }
 
@@ -353,15 +337,7 @@ fn a_fillbox_under_a_flattening_scale_is_an_error_naming_it() {
             axis: [0.0, 0.0, 1.0],
         },
         Command::Scale([1.0, 0.0, 1.0]),
-        Command::FillBox {
-            seed: [0.5; 3],
-            mode: ModeFill::VOID,
-            mk: MkOverride::default(),
-            geom: BoxGeom {
-                point: [0.1; 3],
-                size: [0.8; 3],
-            },
-        },
+        void_fill([0.5; 3], [0.1; 3], [0.8; 3]),
     ]);
     let e = run(&mut l, &p).unwrap_err().to_string();
     assert!(
