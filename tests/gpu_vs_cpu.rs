@@ -4,7 +4,10 @@
 //! boundaries, imposed accelerations, particle shifting (each mode), advanced shifting (2D with
 //! ALE, 3D without, each with and without the non-conservative pressure), the SPS turbulence term, mDBC (2D in a rolling tank, 3D with the corrector,
 //! both integrators), mDBC2 (no-slip in the rolling tank, free-slip in 3D with δ-SPH and
-//! shifting); and Verlet's Δt chosen on the device, floored at DtMin as the CPU floors it.
+//! shifting); and Verlet's Δt chosen on the device, floored at DtMin as the CPU floors it. By
+//! the backends' layout rule (`CellLayout::for_search`) the 2D tanks search cells of 2h and the
+//! denser 3D tanks cells of h, so both neighbour searches are held to the CPU (each run prints
+//! its layout).
 //!
 //! Tolerances: 1e-4·dp in position and 1e-5·ρ0 in density after 100 steps, and 1e-3 relative in
 //! Δt. The GPU computes in f32, the CPU in f64: one f32 rounding of a position relative to the
@@ -188,8 +191,13 @@ fn run_pair_with(
     let (pos_gpu, rho_gpu) = differences(&reference, &on_gpu);
     let (pos_f32, rho_f32) = differences(&reference, &cpu32.state().expect("state"));
     let rho0 = s.scheme.rho0;
+    let cells = gpu.label();
+    let cells = cells
+        .split(", ")
+        .find(|p| p.starts_with("cells of"))
+        .unwrap_or("?");
     eprintln!(
-        "{tag}: {} particles, t = {t_cpu:.5} s, largest move {:.3} dp; GPU vs CPU: position {:.3e} dp, density {:.3e} ρ0, dt {:.2e} (relative); \
+        "{tag}: {} particles, {cells}, t = {t_cpu:.5} s, largest move {:.3} dp; GPU vs CPU: position {:.3e} dp, density {:.3e} ρ0, dt {:.2e} (relative); \
          CPU from the f32-rounded start: position {:.3e} dp, density {:.3e} ρ0",
         s.state.len(),
         moved / dp,
