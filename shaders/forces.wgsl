@@ -134,12 +134,13 @@ struct Me {
 // The `visit` closure of fluid_rate.
 fn visit_fluid(acc: ptr<function, FluidAcc>, me: Me, j: u32, bound: bool) {
     let pj = posr[j];
-    let vj = velp[j];
     let dr = me.pos - pj.xyz;
     let rr2 = dot(dr, dr);
     if rr2 > P.support2 || rr2 < 1e-18 {
         return;
     }
+    // Read only for a neighbour within the support: most candidates are not.
+    let vj = velp[j];
     let fac = kernel_fac(rr2);
     let fr = fac * dr;
     var mj = P.mass_fluid;
