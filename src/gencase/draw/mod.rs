@@ -289,6 +289,13 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             }
             if st.mode == DrawMode::Wire {
                 wire::check(&at.command).map_err(|w| unimpl(&w))?;
+                if !notices.iter().any(|n| n.message.starts_with(wire::NOTICE)) {
+                    notices.push(Notice {
+                        pos: at.pos,
+                        path: at.path.clone(),
+                        message: wire::NOTICE.to_string(),
+                    });
+                }
             }
         }
         use Command as C;
@@ -551,6 +558,10 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                         }
                         let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                         advanced::draw(&mut p, &loaded.mesh, band, f.reverse);
+                    } else if st.drawpoints && st.mode == DrawMode::Wire {
+                        let mut p = painter(lat, st.mk.current, &st.mk, at)?;
+                        let shape = wire::mesh_shape(p.lat, &loaded.mesh);
+                        shapes::draw(&mut p, &shape, st.mode);
                     } else if st.drawpoints {
                         let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                         mesh::draw(&mut p, &loaded.mesh, st.mode, f.autofill);

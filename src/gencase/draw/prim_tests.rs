@@ -338,6 +338,139 @@ fn wire_faces_are_their_outlines_as_lines() {
 }
 
 #[test]
+fn a_wire_cylinder_is_the_nodes_near_its_two_rims() {
+    // Axis (0.72, 0.68, 0.32)–(0.72, 0.68, 1.12), radius 0.3: in grid units (origin −0.05, dp 0.1)
+    // the rims are circles of radius 3 about (8, 7, 4) and (8, 7, 12) in planes z = 4 and 12.
+    let cyl = |mask: u32| Command::DrawCylinder {
+        radius: 0.3,
+        mask,
+        axis: [[0.72, 0.68, 0.32], [0.72, 0.68, 1.12]],
+        layers: Vec::new(),
+    };
+    let mut l = lattice([-0.05; 3], [1.5; 3], 0.1);
+    let cmds = vec![Command::SetDrawMode(DrawMode::Wire), cyl(0), cyl(0)];
+    let out = run(&mut l, &prog(cmds)).unwrap();
+    let notices: Vec<_> = out
+        .notices
+        .iter()
+        .filter(|n| {
+            n.message
+                .starts_with("draw mode 'wire' follows deltasph's rule")
+        })
+        .collect();
+    assert_eq!(notices.len(), 1, "{:?}", out.notices);
+    assert_eq!(notices[0].pos.line, 2);
+    let l = wire(vec![cyl(0)]);
+    let drawn = nodes_of(&l, NodeType::Bound);
+    let rim_distance = |n: &[usize; 3], z: f64| {
+        let (dx, dy) = (n[0] as f64 - 8.0, n[1] as f64 - 7.0);
+        (n[2] as f64 - z).hypot(dx.hypot(dy) - 3.0)
+    };
+    let near = |n: &[usize; 3]| rim_distance(n, 4.0).min(rim_distance(n, 12.0));
+    assert!(drawn.len() >= 2 * 12, "{} nodes", drawn.len());
+    for n in &drawn {
+        assert!(near(n) <= 0.6 + 1e-9, "{n:?} is {} from the rims", near(n));
+    }
+    // The rims have no gap: every point of both has a drawn node within one dp.
+    for z in [4.0, 12.0] {
+        for k in 0..48 {
+            let a = k as f64 * std::f64::consts::TAU / 48.0;
+            let q = [8.0 + 3.0 * a.cos(), 7.0 + 3.0 * a.sin(), z];
+            let d = drawn
+                .iter()
+                .map(|n| {
+                    (0..3)
+                        .map(|i| (n[i] as f64 - q[i]).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= 1.0, "the rim at z = {z} has no node near {q:?} ({d})");
+        }
+    }
+    // A cap hidden by the mask keeps its rim: the lateral face bounds it.
+    assert_eq!(nodes_of(&wire(vec![cyl(2)]), NodeType::Bound), drawn);
+}
+
+#[test]
+fn a_wire_mesh_is_the_lines_of_its_triangle_edges() {
+    // A cube of 12 triangles: its 12 edges and one diagonal per face, 18 segments, each the
+    // nodes `drawline` draws between the same snapped vertices; autofill adds nothing.
+    let dir = std::env::temp_dir().join(format!("deltasph-wire-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("cube.stl");
+    let c =
+        |i: usize| -> Xyz { std::array::from_fn(|a| if i >> a & 1 == 1 { 1.12 } else { 0.32 }) };
+    let quads = [
+        [0, 2, 6, 4],
+        [1, 5, 7, 3],
+        [0, 4, 5, 1],
+        [2, 3, 7, 6],
+        [0, 1, 3, 2],
+        [4, 6, 7, 5],
+    ];
+    let mut stl = String::from("solid cube\n");
+    let mut tris = Vec::new();
+    for q in quads {
+        tris.push([q[0], q[1], q[2]]);
+        tris.push([q[0], q[2], q[3]]);
+    }
+    for t in &tris {
+        stl.push_str("facet normal 0 0 0\nouter loop\n");
+        for &v in t {
+            let p = c(v);
+            stl.push_str(&format!("vertex {} {} {}\n", p[0], p[1], p[2]));
+        }
+        stl.push_str("endloop\nendfacet\n");
+    }
+    stl.push_str("endsolid cube\n");
+    std::fs::write(&file, stl).unwrap();
+    let mesh = |autofill: bool| {
+        Command::DrawFile(crate::case::commands::DrawFile {
+            format: crate::case::commands::MeshFormat::Stl,
+            file: file.clone(),
+            autofill,
+            advanced: false,
+            reverse: false,
+            polyselec: None,
+            transforms: Vec::new(),
+            import_scale: 1.0,
+            import_y_up: false,
+        })
+    };
+    let mut edges: Vec<(usize, usize)> = tris
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    assert_eq!(edges.len(), 18);
+    let mut lines = vec![Command::SetDrawMode(DrawMode::Full), Command::SetMkBound(1)];
+    lines.extend(edges.iter().map(|&(a, b)| Command::DrawLine([c(a), c(b)])));
+    let mut want = lattice([-0.05; 3], [1.5; 3], 0.1);
+    run(&mut want, &prog(lines)).unwrap();
+    let want = nodes_of(&want, NodeType::Bound);
+    assert_eq!(nodes_of(&wire(vec![mesh(false)]), NodeType::Bound), want);
+    assert_eq!(nodes_of(&wire(vec![mesh(true)]), NodeType::Bound), want);
+    // Advanced drawing has no edge rule: an error naming the command.
+    let mut l = lattice([-0.05; 3], [1.5; 3], 0.1);
+    let Command::DrawFile(mut f) = mesh(false) else {
+        unreachable!()
+    };
+    f.advanced = true;
+    let p = prog(vec![
+        Command::SetDrawMode(DrawMode::Wire),
+        Command::DrawFile(f),
+    ]);
+    let e = run(&mut l, &p).unwrap_err().to_string();
+    assert!(
+        e.contains("drawfilestl") && e.contains("line 2") && e.contains("advanced"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn wire_curved_primitives_are_refused_naming_the_command_and_line() {
     let mut l = lattice([-0.05; 3], [1.5; 3], 0.1);
     let p = prog(vec![

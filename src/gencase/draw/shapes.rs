@@ -90,6 +90,15 @@ pub(super) enum Piece {
     },
     /// An ellipsoid's surface.
     Ellipsoid(Ellipsoid),
+    /// A circle (a cylinder's rim in wire mode).
+    Circle {
+        /// Centre.
+        c: Xyz,
+        /// The unit normal of its plane.
+        n: Xyz,
+        /// Radius.
+        r: f64,
+    },
     /// A cylinder's lateral surface and the caps switched on.
     Cylinder {
         /// Axis start.
@@ -224,6 +233,12 @@ impl Piece {
             Piece::Triangle(t) => dist_triangle(p, t),
             Piece::Sphere { c, r } => (norm(sub(p, c)) - r).abs(),
             Piece::Ellipsoid(e) => e.distance(p, SURFACE_DP),
+            Piece::Circle { c, n, r } => {
+                let d = sub(p, c);
+                let t = dot(d, n);
+                let rho = (dot(d, d) - t * t).max(0.0).sqrt();
+                t.hypot(rho - r)
+            }
             Piece::Cylinder { a, b, r, caps } => {
                 let (t, rho, len) = cyl_coords(p, a, b);
                 let dt = if t < 0.0 {
@@ -251,7 +266,9 @@ impl Piece {
             Piece::Point(q) => vec![q],
             Piece::Segment(s) => s.to_vec(),
             Piece::Triangle(t) => t.to_vec(),
-            Piece::Sphere { c, r } => vec![c.map(|v| v - r), c.map(|v| v + r)],
+            Piece::Sphere { c, r } | Piece::Circle { c, r, .. } => {
+                vec![c.map(|v| v - r), c.map(|v| v + r)]
+            }
             Piece::Ellipsoid(e) => {
                 let (lo, hi) = e.bounds();
                 vec![lo, hi]

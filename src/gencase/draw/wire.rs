@@ -15,15 +15,27 @@
 //!   lattice like the box's faces. In 2D only the edges that cross or lie in the lattice's
 //!   plane leave nodes (of a box spanning the plane, its four corners).
 //! - Points and lines draw as in the other modes.
-//! - Primitives with curved surfaces (spheres, ellipsoids, cylinders), meshes, bathymetries,
-//!   `<layers>` and the other commands have no edge set defined here: they stop with an
-//!   `Unimplemented` error naming the command and its line.
+//! - A cylinder's edges are its two rims (the lateral face, always drawn, bounds both, so a
+//!   `mask` hiding a cap does not remove its rim): the nodes within `SURFACE_DP` of either
+//!   circle, the radius snapped as in the other modes.
+//! - A mesh file's edges are its triangles' edges, each shared edge once, between the snapped
+//!   vertices as the mesh's faces are drawn in the other modes; as for a solid box, wire mode
+//!   draws the edges only, so `autofill` adds nothing.
+//! - Spheres and ellipsoids (a smooth surface has no edge), advanced mesh drawing,
+//!   bathymetries, `<layers>` and the other commands have no edge set defined here: they stop
+//!   with an `Unimplemented` error naming the command and its line.
 
 use super::shapes::{self, Piece, Shape};
 use crate::case::commands::{BoxFill, Command, Faces, Xyz};
 use crate::gencase::lattice::Lattice;
+use crate::geometry::TriMesh;
 
 use super::matrix::Affine;
+
+/// The notice of the first command drawn in wire mode: the rules are deltasph's.
+pub(super) const NOTICE: &str = "draw mode 'wire' follows deltasph's rule (no GenCase reference \
+     draws in it): the edges of the faces a primitive shows, a cylinder's two rims, a mesh's \
+     triangle edges, each as the nodes within 0.6 dp of the segment or circle";
 
 /// Why `c` cannot be drawn in wire mode, or `Ok` when it can (see the module comment).
 pub(super) fn check(c: &Command) -> Result<(), String> {
@@ -45,13 +57,18 @@ pub(super) fn check(c: &Command) -> Result<(), String> {
             | C::DrawPyramid { .. }
             | C::DrawPrism { .. }
             | C::DrawExtrude { .. }
+            | C::DrawCylinder { .. }
+            | C::DrawFile(_)
     );
     if !has_edges {
         return Err(
-            "draw mode 'wire' is not implemented for this command (only boxes and \
-             primitives made of flat faces have edges here)"
+            "draw mode 'wire' is not implemented for this command (only boxes, cylinders, \
+             meshes and primitives made of flat faces have edges here)"
                 .into(),
         );
+    }
+    if matches!(c, C::DrawFile(f) if f.advanced) {
+        return Err("draw mode 'wire' with advanced mesh drawing is not implemented".into());
     }
     // A box's layers move its edges like its faces; other layered primitives have none here.
     if !matches!(c, C::DrawBox { .. }) && !super::layers_of(c).is_empty() {
@@ -114,6 +131,29 @@ fn box_faces(c: &[Xyz; 8], fill: BoxFill) -> Vec<Vec<Xyz>> {
     out
 }
 
+/// The wire shape of a mesh (world coordinates) on `lat`: its triangles' edges between the
+/// snapped vertices, each shared edge once.
+pub(super) fn mesh_shape(lat: &Lattice, mesh: &TriMesh) -> Shape {
+    let g: Vec<Xyz> = mesh
+        .vertices
+        .iter()
+        .map(|&v| shapes::grid(lat, &Affine::IDENTITY, v))
+        .collect();
+    let mut edges: Vec<(u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    shapes::open(
+        edges
+            .into_iter()
+            .map(|(a, b)| Piece::Segment([g[a as usize], g[b as usize]]))
+            .collect(),
+    )
+}
+
 /// The wire shape of a box of grid corners `c`.
 pub(super) fn box_shape(c: &[Xyz; 8], fill: BoxFill) -> Shape {
     outlines(&box_faces(c, fill))
@@ -132,6 +172,20 @@ pub(super) fn of_command(lat: &Lattice, m: &Affine, c: &Command) -> Result<Shape
     let faces: Vec<Vec<Xyz>> = match c {
         C::DrawPoint(_) | C::DrawPoints(_) | C::DrawLine(_) | C::DrawLines(_) => {
             return shapes::of_command(lat, m, c)
+        }
+        C::DrawCylinder { radius, axis, .. } => {
+            let (a, b) = (shapes::grid(lat, m, axis[0]), shapes::grid(lat, m, axis[1]));
+            let r = shapes::cylinder_grid_radius(shapes::grid_len(lat, m, *radius));
+            let d: Xyz = std::array::from_fn(|k| b[k] - a[k]);
+            let len = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if len == 0.0 {
+                return Err("a cylinder of zero length has no rims".into());
+            }
+            let n = d.map(|v| v / len);
+            return Ok(shapes::open(vec![
+                Piece::Circle { c: a, n, r },
+                Piece::Circle { c: b, n, r },
+            ]));
         }
         C::DrawTriangle(t) => vec![gs(t)],
         C::DrawQuadri(q) => vec![gs(q)],
