@@ -79,18 +79,6 @@ fn cell_key(c: vec3<u32>) -> u32 {
     return (c.x * P.ny + c.y) * P.nz + c.z;
 }
 
-// The x, y, z bounds of the neighbour cells of cell c (CellGrid::for_neighbour_ranges).
-struct Around {
-    lo: vec3<u32>,
-    hi: vec3<u32>,
-}
-
-fn around(c: vec3<u32>) -> Around {
-    let lo = c - min(c, vec3<u32>(P.reach));
-    let hi = min(c + vec3<u32>(P.reach), vec3<u32>(P.nx - 1u, P.ny - 1u, P.nz - 1u));
-    return Around(lo, hi);
-}
-
 // -1 when p lies within the support of the lower side of periodic axis a, +1 of its upper side,
 // 0 otherwise (the tests of Periodic::images).
 fn seam_side(p: vec3<f32>, a: u32) -> f32 {

@@ -225,12 +225,11 @@ fn fluid_pass(
     for (var im = 0u; im < nim; im++) {
         var mi = me;
         mi.pos = image(pi.xyz, im);
-        let r = around(cell_coords(mi.pos));
+        let r = around(mi.pos);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, 0u);
+                for (var j = js.x; j < js.y; j++) {
                     visit_fluid(&acc, mi, j, true);
                 }
             }
@@ -239,12 +238,11 @@ fn fluid_pass(
     for (var im = 0u; im < nim; im++) {
         var mi = me;
         mi.pos = image(pi.xyz, im);
-        let r = around(cell_coords(mi.pos));
+        let r = around(mi.pos);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[P.ncells + cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[P.ncells + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, P.ncells);
+                for (var j = js.x; j < js.y; j++) {
                     visit_fluid(&acc, mi, j, false);
                 }
             }
@@ -276,12 +274,11 @@ fn bound_pass(
     let nim = image_count(pi.xyz);
     for (var im = 0u; im < nim; im++) {
         let q = image(pi.xyz, im);
-        let r = around(cell_coords(q));
+        let r = around(q);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[P.ncells + cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[P.ncells + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, P.ncells);
+                for (var j = js.x; j < js.y; j++) {
                     let pj = posr[j];
                     let dr = q - pj.xyz;
                     let rr2 = dot(dr, dr);
@@ -343,12 +340,11 @@ fn gradient_pass(
     let nim = image_count(pi.xyz);
     for (var im = 0u; im < nim; im++) {
         let q = vec4<f32>(image(pi.xyz, im), pi.w);
-        let r = around(cell_coords(q.xyz));
+        let r = around(q.xyz);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, 0u);
+                for (var j = js.x; j < js.y; j++) {
                     add_gradient(&acc, q, j, bound_mass(j));
                 }
             }
@@ -356,12 +352,11 @@ fn gradient_pass(
     }
     for (var im = 0u; im < nim; im++) {
         let q = vec4<f32>(image(pi.xyz, im), pi.w);
-        let r = around(cell_coords(q.xyz));
+        let r = around(q.xyz);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[P.ncells + cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[P.ncells + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, P.ncells);
+                for (var j = js.x; j < js.y; j++) {
                     add_gradient(&acc, q, j, P.mass_fluid);
                 }
             }
@@ -388,12 +383,11 @@ fn count_pairs(
     for (var group = 0u; group < 2u; group++) {
         for (var im = 0u; im < nim; im++) {
             let q = image(pi.xyz, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
-                    let b = starts[group * P.ncells + cell_key(vec3<u32>(x, y, r.lo.z))];
-                    let e = starts[group * P.ncells + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                    for (var j = b; j < e; j++) {
+                    let js = row(r, x, y, group * P.ncells);
+                    for (var j = js.x; j < js.y; j++) {
                         checked += 1u;
                         let dr = q - posr[j].xyz;
                         let rr2 = dot(dr, dr);
@@ -452,12 +446,11 @@ fn shift_pass(
         let mass = select(P.mass_fluid, P.mass_bound, g == 0u);
         for (var im = 0u; im < nim; im++) {
             let q = image(pi.xyz, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
-                    let b = starts[base + cell_key(vec3<u32>(x, y, r.lo.z))];
-                    let e = starts[base + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                    for (var j = b; j < e; j++) {
+                    let js = row(r, x, y, base);
+                    for (var j = js.x; j < js.y; j++) {
                         let pj = posr[j];
                         let dr = q - pj.xyz;
                         let rr2 = dot(dr, dr);
@@ -510,12 +503,11 @@ fn sps_pass(
         let mass = select(P.mass_fluid, P.mass_bound, g == 0u);
         for (var im = 0u; im < nim; im++) {
             let q = image(pi.xyz, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
-                    let b = starts[base + cell_key(vec3<u32>(x, y, r.lo.z))];
-                    let e = starts[base + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                    for (var j = b; j < e; j++) {
+                    let js = row(r, x, y, base);
+                    for (var j = js.x; j < js.y; j++) {
                         let pj = posr[j];
                         let dr = q - pj.xyz;
                         let rr2 = dot(dr, dr);
@@ -580,12 +572,11 @@ fn nopen_pass(
     let nim = image_count(pi.xyz);
     for (var im = 0u; im < nim; im++) {
         let q = image(pi.xyz, im);
-        let r = around(cell_coords(q));
+        let r = around(q);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, 0u);
+                for (var j = js.x; j < js.y; j++) {
                     let dr = q - posr[j].xyz;
                     if dot(dr, dr) >= reach2 {
                         continue;

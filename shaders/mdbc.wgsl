@@ -91,12 +91,11 @@ fn ghost_sums(g: vec3<f32>) -> GhostNodeSums {
     let nim = image_count(g);
     for (var im = 0u; im < nim; im++) {
         let q = image(g, im);
-        let r = around(cell_coords(q));
+        let r = around(q);
         for (var x = r.lo.x; x <= r.hi.x; x++) {
             for (var y = r.lo.y; y <= r.hi.y; y++) {
-                let b = starts[P.ncells + cell_key(vec3<u32>(x, y, r.lo.z))];
-                let e = starts[P.ncells + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u];
-                for (var j = b; j < e; j++) {
+                let js = row(r, x, y, P.ncells);
+                for (var j = js.x; j < js.y; j++) {
                     let pj = posr[j];
                     let dr = q - pj.xyz;
                     let rr2 = dot(dr, dr);

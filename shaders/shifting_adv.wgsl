@@ -154,14 +154,10 @@ fn solve(r0: vec3<f32>, r1: vec3<f32>, r2: vec3<f32>, g: vec3<f32>) -> vec3<f32>
     return vec3<f32>(dot(i0, g), dot(i1, g), dot(i2, g)) / det;
 }
 
-// The cell range [b, e) of row (x, y) of the neighbour cells `r` in group g (0 boundary,
-// 1 fluid).
+// The particle range [b, e) of row (x, y) of the neighbour cells `r` in group g (0 boundary,
+// 1 fluid), cut to the support (row of cells.wgsl).
 fn row_range(g: u32, r: Around, x: u32, y: u32) -> vec2<u32> {
-    let base = g * P.ncells;
-    return vec2<u32>(
-        starts[base + cell_key(vec3<u32>(x, y, r.lo.z))],
-        starts[base + cell_key(vec3<u32>(x, y, r.hi.z)) + 1u],
-    );
+    return row(r, x, y, g * P.ncells);
 }
 
 // The mass of neighbour j of group g.
@@ -199,7 +195,7 @@ fn fs_detect(
     for (var g = 0u; g < 2u; g++) {
         for (var im = 0u; im < nim; im++) {
             let q = image(pi, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
                     let be = row_range(g, r, x, y);
@@ -281,7 +277,7 @@ fn fs_umbrella(
     for (var g = 0u; g < 2u; g++) {
         for (var im = 0u; im < nim; im++) {
             let q = image(pi, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
                     let be = row_range(g, r, x, y);
@@ -329,7 +325,7 @@ fn fs_preloop(
     for (var g = 0u; g < 2u; g++) {
         for (var im = 0u; im < nim; im++) {
             let q = image(pi, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
                     let be = row_range(g, r, x, y);
@@ -437,7 +433,7 @@ fn adv_forces(
     for (var g = 0u; g < 2u; g++) {
         for (var im = 0u; im < nim; im++) {
             let q = image(pi.xyz, im);
-            let r = around(cell_coords(q));
+            let r = around(q);
             for (var x = r.lo.x; x <= r.hi.x; x++) {
                 for (var y = r.lo.y; y <= r.hi.y; y++) {
                     let be = row_range(g, r, x, y);

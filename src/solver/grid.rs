@@ -7,6 +7,8 @@
 //! 3D, 3 in 2D; with cells of h (r = 2) 25 and 5 ranges over a smaller volume (125 h³ against
 //! 216 h³ in 3D), so 40% fewer pairs are checked. [`CellLayout::for_search`] picks cells of h
 //! where their starts cost little memory, and both backends search with the layout it gives.
+//! Each column's range is then cut to the z cells within the support of the particle
+//! ([`CellGrid::for_neighbour_ranges`]), which leaves about 0.6 of the cube's candidates in 3D.
 
 use crate::physics::kernels::Dim;
 
@@ -169,17 +171,23 @@ impl CellGrid {
     }
 
     /// Calls `f(begin, end)` for each contiguous particle range of `starts` that may hold
-    /// neighbours of a particle in cell `c`.
+    /// neighbours of a particle at `p`, within the search radius (cell side × reach): the
+    /// columns of the `reach` cells either side of p's cell, each cut to the z cells the radius
+    /// reaches across the column's horizontal gap d (half-height √(radius² − d²), widened by
+    /// 1e-5 of the radius against rounding; a column beyond the radius is skipped). The first
+    /// and last cells of an axis reach to infinity, since positions beyond the grid are clamped
+    /// into them. The GPU's `row` (shaders/cells.wgsl) is the same cut.
     #[inline(always)]
     pub fn for_neighbour_ranges(
         &self,
-        c: [usize; 3],
+        p: [f64; 3],
         starts: &[u32],
         mut f: impl FnMut(usize, usize),
     ) {
+        let c = self.coords(p);
         let r = self.layout.reach;
-        let z0 = c[2].saturating_sub(r);
-        let z1 = (c[2] + r).min(self.n[2] - 1);
+        let size = self.layout.size;
+        let reach = size * r as f64 * 1.00001;
         let x0 = c[0].saturating_sub(r);
         let x1 = (c[0] + r).min(self.n[0] - 1);
         let (y0, y1) = if self.dim == Dim::Two {
@@ -187,8 +195,37 @@ impl CellGrid {
         } else {
             (c[1].saturating_sub(r), (c[1] + r).min(self.n[1] - 1))
         };
+        let local: [f64; 3] = std::array::from_fn(|a| p[a] - self.origin[a]);
+        let gap = |v: f64, k: usize, n: usize| {
+            let mut g: f64 = 0.0;
+            if k > 0 {
+                g = g.max(k as f64 * size - v);
+            }
+            if k + 1 < n {
+                g = g.max(v - (k + 1) as f64 * size);
+            }
+            g
+        };
+        let top = (self.n[2] - 1) as f64;
+        let zcell = |z: f64| (z * self.inv_size).floor().clamp(0.0, top) as usize;
         for x in x0..=x1 {
+            let gx = gap(local[0], x, self.n[0]);
             for y in y0..=y1 {
+                let gy = if self.dim == Dim::Two {
+                    0.0
+                } else {
+                    gap(local[1], y, self.n[1])
+                };
+                let d2 = gx * gx + gy * gy;
+                if d2 >= reach * reach {
+                    continue;
+                }
+                let half = (reach * reach - d2).sqrt();
+                let z0 = c[2].saturating_sub(r).max(zcell(local[2] - half));
+                let z1 = (c[2] + r).min(self.n[2] - 1).min(zcell(local[2] + half));
+                if z0 > z1 {
+                    continue;
+                }
                 let b = starts[self.key([x, y, z0])] as usize;
                 let e = starts[self.key([x, y, z1]) + 1] as usize;
                 if e > b {
@@ -261,31 +298,40 @@ mod tests {
                 perm[..nb].iter().all(|&i| (i as usize) < nb),
                 "groups stay apart"
             );
-            let mut visited = 0;
+            let (mut visited, mut within) = (0, 0);
             for i in 0..sorted.len() {
-                let c = g.coords(sorted[i]);
                 let mut found = Vec::new();
                 for starts in [&g.bound_starts, &g.fluid_starts] {
-                    g.for_neighbour_ranges(c, starts, |b, e| found.extend(b..e));
+                    g.for_neighbour_ranges(sorted[i], starts, |b, e| found.extend(b..e));
                 }
                 visited += found.len();
                 for j in 0..sorted.len() {
                     let d2: f64 = (0..3).map(|k| (sorted[i][k] - sorted[j][k]).powi(2)).sum();
                     if d2 < radius * radius {
+                        within += 1;
                         assert!(found.contains(&j), "{dim:?} reach {reach}: {i} misses {j}");
                     }
                 }
             }
-            // The search stays local: it visits at most the (2r + 1)-cell cube's share of the
-            // particles (uniform points, 20% slack).
-            let side = (2 * reach + 1) as f64 * size;
-            let share = match dim {
-                Dim::Three => side.powi(3) / 0.5,
-                Dim::Two => side.powi(2) / 0.5,
+            // The cut to the radius: the (2r + 1)-cell cube holds (2r + 1)³/(4π r³/3) times the
+            // particles within the radius (6.4 for r = 1, 3.7 for r = 2; in 2D (2r + 1)²/(π r²):
+            // 2.9 and 2.0); cutting each column to the radius leaves about 0.6 of that in 3D and
+            // 0.8 in 2D (uniform points), asserted with slack.
+            let r = reach as f64;
+            let (cube, cut) = match dim {
+                Dim::Three => (
+                    (2.0 * r + 1.0).powi(3) / (4.0 / 3.0 * std::f64::consts::PI * r.powi(3)),
+                    0.7,
+                ),
+                Dim::Two => (
+                    (2.0 * r + 1.0).powi(2) / (std::f64::consts::PI * r * r),
+                    0.9,
+                ),
             };
+            let ratio = visited as f64 / within as f64;
             assert!(
-                (visited as f64) < 1.2 * share * (600 * 600) as f64,
-                "{dim:?} reach {reach}: {visited} visits"
+                ratio < cut * cube,
+                "{dim:?} reach {reach}: {visited} visits for {within} within the radius ({ratio:.2}, the cube {cube:.2})"
             );
         }
     }

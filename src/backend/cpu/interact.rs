@@ -224,13 +224,12 @@ fn for_ranges<K: KernelFn>(
 ) {
     if inp.peri.is_empty() {
         inp.grid
-            .for_neighbour_ranges(inp.grid.coords(pos), starts, |b, e| f(b, e, pos));
+            .for_neighbour_ranges(pos, starts, |b, e| f(b, e, pos));
         return;
     }
     let (images, n) = inp.peri.images(pos, inp.c.support2.sqrt());
     for &q in &images[..n] {
-        inp.grid
-            .for_neighbour_ranges(inp.grid.coords(q), starts, |b, e| f(b, e, q));
+        inp.grid.for_neighbour_ranges(q, starts, |b, e| f(b, e, q));
     }
 }
 

@@ -7,6 +7,9 @@ use super::context::GpuContext;
 
 /// `shaders/common.wgsl`: the run's constants, the dispatch index, the cell grid.
 pub const COMMON_WGSL: &str = include_str!("../../../shaders/common.wgsl");
+/// `shaders/cells.wgsl`: the neighbour search over the cell grid (the modules that declare the
+/// cell starts).
+pub const CELLS_WGSL: &str = include_str!("../../../shaders/cells.wgsl");
 /// `shaders/pair.wgsl`: the pair terms of [`crate::physics::pair`], pure functions.
 pub const PAIR_WGSL: &str = include_str!("../../../shaders/pair.wgsl");
 /// `shaders/grid.wgsl`: histogram, scatter, reorder.

@@ -57,7 +57,12 @@ pub(super) fn build(
     let m = kernels::module(
         ctx,
         "mdbc.wgsl",
-        &[kernels::COMMON_WGSL, kernels::PAIR_WGSL, kernels::MDBC_WGSL],
+        &[
+            kernels::COMMON_WGSL,
+            kernels::CELLS_WGSL,
+            kernels::PAIR_WGSL,
+            kernels::MDBC_WGSL,
+        ],
     )?;
     let (kernel, kname) = match scheme.kernel {
         KernelKind::Wendland => (0.0, "Wendland"),

@@ -1219,9 +1219,10 @@ impl GpuBackend {
 }
 
 /// The pieces of the forces module.
-fn forces_parts() -> [&'static str; 3] {
+fn forces_parts() -> [&'static str; 4] {
     [
         kernels::COMMON_WGSL,
+        kernels::CELLS_WGSL,
         kernels::PAIR_WGSL,
         kernels::FORCES_WGSL,
     ]

@@ -54,6 +54,7 @@ pub(super) fn build(
         "shifting_adv.wgsl",
         &[
             kernels::COMMON_WGSL,
+            kernels::CELLS_WGSL,
             kernels::PAIR_WGSL,
             kernels::SHIFTING_ADV_WGSL,
         ],
