@@ -5,9 +5,9 @@
 //! ALE, 3D without, each with and without the non-conservative pressure), the SPS turbulence term, mDBC (2D in a rolling tank, 3D with the corrector,
 //! both integrators), mDBC2 (no-slip in the rolling tank, free-slip in 3D with δ-SPH and
 //! shifting); and Verlet's Δt chosen on the device, floored at DtMin as the CPU floors it. By
-//! the backends' layout rule (`CellLayout::for_search`) the 2D tanks search cells of 2h and the
-//! denser 3D tanks cells of h, so both neighbour searches are held to the CPU (each run prints
-//! its layout).
+//! the GPU's layout rule (`CellLayout::for_search`) its 2D tanks search cells of 2h and its
+//! denser 3D tanks cells of h (the CPU always cells of 2h), so both GPU neighbour searches are
+//! held to the CPU (each run prints the GPU's layout).
 //!
 //! Tolerances: 1e-4·dp in position and 1e-5·ρ0 in density after 100 steps, and 1e-3 relative in
 //! Δt. The GPU computes in f32, the CPU in f64: one f32 rounding of a position relative to the

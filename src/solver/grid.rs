@@ -6,9 +6,11 @@
 //! one contiguous particle range: with cells of 2h (reach r = 1) a neighbour visit is 9 ranges in
 //! 3D, 3 in 2D; with cells of h (r = 2) 25 and 5 ranges over a smaller volume (125 h³ against
 //! 216 h³ in 3D), so 40% fewer pairs are checked. [`CellLayout::for_search`] picks cells of h
-//! where their starts cost little memory, and both backends search with the layout it gives.
-//! Each column's range is then cut to the z cells within the support of the particle
-//! ([`CellGrid::for_neighbour_ranges`]), which leaves about 0.6 of the cube's candidates in 3D.
+//! where their starts cost little memory: the GPU backend's layout. The CPU backend keeps cells
+//! of 2h, where its vectorised candidate filter makes candidates cheap and ranges dear. Both cut
+//! each column's range to the z cells within the support of the particle
+//! ([`CellGrid::for_neighbour_ranges`], on the GPU `row` of shaders/cells.wgsl), which leaves
+//! about 0.6 of the cube's candidates in 3D.
 
 use crate::physics::kernels::Dim;
 
@@ -38,10 +40,11 @@ impl CellLayout {
         CellLayout { size, reach, dims }
     }
 
-    /// The layout of a run's neighbour search for `particles` particles and kernel support
-    /// `support` (2h): cells of h searched two cells either side when the grid has at most half
-    /// as many cells as particles (its starts then cost the GPU at most 8 bytes per particle),
-    /// else cells of 2h searched one cell either side (a sparse domain, mostly air).
+    /// The GPU backend's layout of a run's neighbour search for `particles` particles and
+    /// kernel support `support` (2h): cells of h searched two cells either side when the grid
+    /// has at most half as many cells as particles (its starts then cost the GPU at most 8 bytes
+    /// per particle), else cells of 2h searched one cell either side (a sparse domain, mostly
+    /// air).
     pub fn for_search(
         min: [f64; 3],
         max: [f64; 3],

@@ -132,8 +132,9 @@ impl CpuBackend {
         domain: ([f64; 3], [f64; 3]),
     ) -> Self {
         let consts = pair_consts(&scheme);
-        let layout =
-            CellLayout::for_search(domain.0, domain.1, 2.0 * scheme.h, state.len(), scheme.dim);
+        // Cells of 2h: the pair loop's vectorised batch filter makes candidates cheap and
+        // ranges dear, so cells of h measured slower here (see docs/ARCHITECTURE.md).
+        let layout = CellLayout::new(domain.0, domain.1, 2.0 * scheme.h, 1, scheme.dim);
         let grid = CellGrid::with_layout(domain.0, layout, scheme.dim);
         let nmax = bodies
             .iter()
