@@ -401,17 +401,9 @@ fn a_wire_mesh_is_the_lines_of_its_triangle_edges() {
     let file = dir.join("cube.stl");
     let c =
         |i: usize| -> Xyz { std::array::from_fn(|a| if i >> a & 1 == 1 { 1.12 } else { 0.32 }) };
-    let quads = [
-        [0, 2, 6, 4],
-        [1, 5, 7, 3],
-        [0, 4, 5, 1],
-        [2, 3, 7, 6],
-        [0, 1, 3, 2],
-        [4, 6, 7, 5],
-    ];
     let mut stl = String::from("solid cube\n");
     let mut tris = Vec::new();
-    for q in quads {
+    for (_, q) in shapes::BOX_FACES {
         tris.push([q[0], q[1], q[2]]);
         tris.push([q[0], q[2], q[3]]);
     }
