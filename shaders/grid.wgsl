@@ -1,6 +1,7 @@
 // The counting sort of src/solver/grid.rs (composed after common.wgsl), dispatched by
 // src/backend/gpu/grid.rs: histogram of the cell keys with atomics (the returned count is the
-// particle's rank in its cell), prefix scan (scan.wgsl), scatter into the permutation, reorder
+// particle's rank in its cell), prefix scan (scan.wgsl), scatter into the permutation, a stable
+// order within each cell, reorder
 // of each particle array into a scratch array that the host copies back.
 //
 // Boundaries and fluid are sorted apart with one key space: key = group·ncells + cell, so that
@@ -48,6 +49,33 @@ fn scatter(
         return;
     }
     perm[starts[keys[i]] + rank[i]] = i;
+}
+
+// Stable order within each cell (one thread per key): the scatter's ranks come in the order the
+// atomics were taken, which varies from run to run; sorting each key's slice of the
+// permutation by old index makes the sort CellGrid::sort's stable counting sort, order and
+// all, so a GPU run is reproducible. Insertion sort: a cell holds a few dozen particles.
+@compute @workgroup_size(WG)
+fn stable_cells(
+    @builtin(local_invocation_index) lid: u32,
+    @builtin(workgroup_id) wid: vec3<u32>,
+    @builtin(num_workgroups) nwg: vec3<u32>,
+) {
+    let k = linear_index(wid, nwg, lid);
+    if k >= 2u * P.ncells {
+        return;
+    }
+    let b = starts[k];
+    let e = starts[k + 1u];
+    for (var i = b + 1u; i < e; i++) {
+        let v = perm[i];
+        var j = i;
+        while j > b && perm[j - 1u] > v {
+            perm[j] = perm[j - 1u];
+            j--;
+        }
+        perm[j] = v;
+    }
 }
 
 // Reorder of a vec4 array into the scratch, gathering through the permutation.

@@ -1,8 +1,8 @@
 //! The GPU counting sort (shaders/grid.wgsl, shaders/scan.wgsl) against
 //! `deltasph::solver::grid::CellGrid::sort` on random particles, in 2D and 3D, with grids small
 //! and large enough to need one, two and three levels of the prefix scan, with cells of 2h and of h: the same cell starts
-//! for boundaries and fluid, and the same particles in every cell (the order within a cell is
-//! that of the GPU's atomics, so it is compared as a set).
+//! for boundaries and fluid, and the same particles in the same order (the GPU's cells are put in
+//! old-index order after its atomics, which makes it the CPU's stable sort).
 mod common;
 
 use common::gpu::{gpu_context, processed_setup};
@@ -120,14 +120,13 @@ fn check(dim: Dim, cells: [usize; 3], size: f64, reach: usize, n: usize, nb: usi
         first_bad.is_none(),
         "{dim:?}: cell starts differ from key {first_bad:?}"
     );
-    for k in 0..2 * nc {
-        let (b, e) = (starts[k] as usize, starts[k + 1] as usize);
-        let mut g: Vec<u32> = ids[b..e].to_vec();
-        let mut c: Vec<u32> = perm[b..e].to_vec();
-        g.sort_unstable();
-        c.sort_unstable();
-        assert_eq!(g, c, "{dim:?}: key {k} holds other particles");
-    }
+    // The same particles in the same order: the GPU puts each cell's slice in old-index order,
+    // which makes it the CPU's stable counting sort (ids are 0..n in the original order).
+    let first_bad = (0..ids.len()).find(|&k| ids[k] != perm[k]);
+    assert!(
+        first_bad.is_none(),
+        "{dim:?}: the sorted order differs from the CPU's from index {first_bad:?}"
+    );
     // Sorting again keeps the same cells (the state is now in cell order).
     let (again, _) = gpu.sorted_cells().expect("the GPU sorts");
     assert_eq!(again, starts);

@@ -1,7 +1,8 @@
 //! The counting sort of [`crate::solver::grid::CellGrid`] on the GPU (`shaders/grid.wgsl`,
 //! `shaders/scan.wgsl`): histogram of the cell keys with atomic counts, exclusive prefix scan
-//! of the counts into the cell starts, scatter into the permutation, reorder of every particle
-//! array through it.
+//! of the counts into the cell starts, scatter into the permutation, each cell's slice put in
+//! old-index order (so the sort is stable, as the CPU's, and a run reproducible whatever order
+//! the atomics were taken in), reorder of every particle array through it.
 //!
 //! The reorder needs no array of its own: each particle array is gathered into a scratch array
 //! that is dead while the sort runs (the accelerations for vec4 arrays, which every force
@@ -75,6 +76,8 @@ pub struct GpuSort {
     levels: Vec<ScanLevel>,
     cell_keys: Kernel,
     scatter: Kernel,
+    /// Sorts each key's slice of the permutation by old index (a stable sort).
+    stable_cells: Kernel,
     /// One per particle array, in the order they are recorded.
     reorders: Vec<Reorder>,
 }
@@ -130,6 +133,11 @@ impl GpuSort {
                 (5, Read, &starts),
                 (6, Write, &perm),
             ],
+        )?;
+        let stable_cells = k(
+            "stable_cells",
+            "stable_cells",
+            &[(0, Uniform, p), (5, Read, &starts), (6, Write, &perm)],
         )?;
         let mut arrays: Vec<(&str, &wgpu::Buffer, u64)> = vec![
             ("reorder_posr", inp.posr, 16),
@@ -190,6 +198,7 @@ impl GpuSort {
             levels,
             cell_keys,
             scatter,
+            stable_cells,
             reorders,
         })
     }
@@ -201,6 +210,7 @@ impl GpuSort {
             "scan_blocks",
             "add_offsets",
             self.scatter.name.as_str(),
+            self.stable_cells.name.as_str(),
         ];
         v.extend(self.reorders.iter().map(|r| r.kernel.name.as_str()));
         v
@@ -223,6 +233,7 @@ impl GpuSort {
             }
         }
         timer.dispatch(enc, &self.scatter, n, max_dim);
+        timer.dispatch(enc, &self.stable_cells, self.nkeys - 1, max_dim);
         for r in &self.reorders {
             timer.dispatch(enc, &r.kernel, n, max_dim);
             let bytes = (r.size * u64::from(n)).next_multiple_of(4);
