@@ -135,7 +135,7 @@ struct Reference {
     want: Vec<(BlockKind, u32, u32)>,
     /// GenCase's `FileShapes> <file> shapes:N points:M` lines (files it saved).
     want_shapes: Vec<(String, usize, usize)>,
-    /// Our blocks, shape files (name, shapes, points) and warnings, or the error.
+    /// Our blocks, and shape files (name, shapes, points), or the error.
     got: Result<Ours, GenError>,
     /// When `got` failed and the corpus holds the case's `_Def.xml` (whose mesh files the
     /// reference folder lacks), our generation from that definition.
@@ -146,7 +146,6 @@ struct Reference {
 struct Ours {
     blocks: Vec<(BlockKind, u32, u32)>,
     shapes: Vec<(String, usize, usize)>,
-    warnings: Vec<String>,
 }
 
 /// Every reference case of GenCase v5.0 with a processed `<Case>.xml`, generated once for the
@@ -210,7 +209,6 @@ fn ours(c: &case::Case) -> Result<Ours, GenError> {
                 (format!("{}.vtk", f.name), shapes, points)
             })
             .collect(),
-        warnings: g.diags.items().iter().map(|d| d.message.clone()).collect(),
     })
 }
 
@@ -281,10 +279,18 @@ fn reference_case_counts() {
 /// (57879 shapes against the file's 59171).
 const KNOWN_SHAPE_DIFFERENCES: &[&str] = &["CasePelamis", "CasePump"];
 
-/// Every `<file>_Actual.vtk` GenCase saved for a reference case we generate (from the corpus
-/// `_Def.xml` for the mesh cases) has our file of the same name with the same shape and point
-/// counts (GenCase's log, `FileShapes>`), and every `_Dp` file (the lattice-adjusted shapes,
-/// not implemented) is reported by a warning.
+/// `_Dp` files whose shapes match and whose point count differs by at most the given number:
+/// CaseML_CIEM's beach VTK (5720 `float` points) has 4224 coordinates within 1e-4 dp of a tie
+/// between two nodes, so which node a point snaps to depends on GenCase's arithmetic. We merge
+/// its points into 3064 distinct nodes, GenCase into 3066. Of the rules tried (f32 or f64,
+/// coordinates from `pointmin` or from 0, ties up, to even or away from zero), only f32 from 0
+/// with ties away gives 3066, and it breaks CaseZipLine's and CaseImpellersNN's exact counts.
+const KNOWN_DP_POINT_DIFFERENCES: &[(&str, usize)] = &[("CaseML_CIEM", 2)];
+
+/// Every shape file GenCase saved for a reference case we generate (from the corpus `_Def.xml`
+/// for the mesh cases), `<file>_Actual.vtk` and `<file>_Dp.vtk` alike, has our file of the same
+/// name with the same shape and point counts (GenCase's log, `FileShapes>`), but for
+/// [`KNOWN_SHAPE_DIFFERENCES`] and [`KNOWN_DP_POINT_DIFFERENCES`].
 #[test]
 fn shape_files_match_gencase_logs() {
     let Some(all) = references() else {
@@ -299,20 +305,14 @@ fn shape_files_match_gencase_logs() {
             continue;
         }
         for (file, shapes, points) in &r.want_shapes {
-            if file.ends_with("_Dp.vtk") {
-                let warned = g
-                    .warnings
-                    .iter()
-                    .any(|w| w.contains(&format!("{file} is not written")));
-                if !warned {
-                    failures.push(format!("{}: no warning for {file}", r.name));
-                }
-                continue;
-            }
             compared += 1;
             let ours = g.shapes.iter().find(|(f, _, _)| f == file);
+            let slack = KNOWN_DP_POINT_DIFFERENCES
+                .iter()
+                .find(|(n, _)| *n == r.name && file.ends_with("_Dp.vtk"))
+                .map_or(0, |k| k.1);
             match ours {
-                Some((_, s, p)) if (s, p) == (shapes, points) => {}
+                Some((_, s, p)) if s == shapes && p.abs_diff(*points) <= slack => {}
                 other => failures.push(format!(
                     "{}: {file}: got {:?}, GenCase {shapes} shapes {points} points",
                     r.name,

@@ -260,3 +260,140 @@ fn an_impossibly_fine_case_is_refused_with_its_memory_estimate() {
     assert!(text.contains("GiB") || text.contains("bytes"), "{text}");
     assert!(!dir.join("Huge.bi4").exists());
 }
+
+/// A legacy VTK polydata shape file as GenCase writes it (`BINARY`, big-endian `float` points)
+/// or as we do (`ASCII`, `double`): its polygons as vertex positions, with each cell's `Mk`.
+fn shape_polygons(path: &Path) -> Vec<(u32, Vec<[f64; 3]>)> {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let binary = bytes.windows(7).any(|w| w == b"BINARY\n");
+    let mut at = 0;
+    // The next header line (a keyword and its numbers) at or after `at`.
+    let header = |at: &mut usize, keyword: &str| -> Vec<String> {
+        let start = *at
+            + bytes[*at..]
+                .windows(keyword.len())
+                .position(|w| w == keyword.as_bytes())
+                .unwrap_or_else(|| panic!("{}: no {keyword}", path.display()));
+        let end = start + bytes[start..].iter().position(|&b| b == b'\n').unwrap();
+        *at = end + 1;
+        String::from_utf8_lossy(&bytes[start..end])
+            .split_whitespace()
+            .map(str::to_owned)
+            .collect()
+    };
+    let h = header(&mut at, "POINTS");
+    let (npoints, double) = (h[1].parse::<usize>().unwrap(), h[2] == "double");
+    // `n` numbers from `at`: big-endian words when binary, else text tokens.
+    let numbers = |at: &mut usize, n: usize, float: bool| -> Vec<f64> {
+        if binary {
+            let width = if float && double { 8 } else { 4 };
+            let out = (0..n)
+                .map(|k| {
+                    let w = &bytes[*at + k * width..*at + (k + 1) * width];
+                    match (float, width) {
+                        (true, 8) => f64::from_be_bytes(w.try_into().unwrap()),
+                        (true, _) => f32::from_be_bytes(w.try_into().unwrap()) as f64,
+                        (false, _) => i32::from_be_bytes(w.try_into().unwrap()) as f64,
+                    }
+                })
+                .collect();
+            *at += n * width;
+            out
+        } else {
+            let text = String::from_utf8_lossy(&bytes[*at..]).into_owned();
+            let mut out = Vec::with_capacity(n);
+            let mut offset = 0;
+            for token in text.split_ascii_whitespace().take(n) {
+                out.push(token.parse().unwrap());
+                offset = text[offset..].find(token).unwrap() + offset + token.len();
+            }
+            *at += offset;
+            out
+        }
+    };
+    let xyz = numbers(&mut at, 3 * npoints, true);
+    let h = header(&mut at, "POLYGONS");
+    let (ncells, size) = (h[1].parse().unwrap(), h[2].parse().unwrap());
+    let ints = numbers(&mut at, size, false);
+    header(&mut at, "SCALARS Mk");
+    header(&mut at, "LOOKUP_TABLE");
+    let mks = numbers(&mut at, ncells, false);
+    let mut polygons = Vec::with_capacity(ncells);
+    let mut k = 0;
+    for mk in mks {
+        let n = ints[k] as usize;
+        let corners = ints[k + 1..=k + n]
+            .iter()
+            .map(|&i| std::array::from_fn(|a| xyz[3 * i as usize + a]))
+            .collect();
+        polygons.push((mk as u32, corners));
+        k += n + 1;
+    }
+    polygons
+}
+
+/// CaseBowling's `_Dp.vtk` (`setshapemode dp | bound`, the one GenCase shape file in the
+/// corpus' official output tree): our file from the corpus `_Def.xml` holds the same 494
+/// polygons with the same Mk, corner for corner within 1e-6 m (GenCase writes `float`s; dp is
+/// 0.01): the beach's two quads and the 70 blocks' boxes at their nodes, and the cylinder of
+/// radius 25 dp as its 24-sided tube at 25.6 dp with its two fans, each polygon wound as
+/// GenCase's (the beach's slope facing up, to the water).
+#[test]
+fn dp_shape_file_matches_gencase_corner_for_corner() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let corpus = shared.join("compat-corpus/dualsphysics/CaseBowling");
+    let dir = temp_dir("dpshape");
+    let base = dir.join("CaseBowling");
+    let run = Command::new(env!("CARGO_BIN_EXE_deltasph"))
+        .arg("gencase")
+        .arg(corpus.join("CaseBowling_Def.xml"))
+        .arg(&base)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(run.status.code(), Some(0), "{text}");
+    assert!(!text.contains("_Dp.vtk is not written"), "{text}");
+    let ours = shape_polygons(&dir.join("CaseBowling__Dp.vtk"));
+    let theirs = shape_polygons(&corpus.join("CaseBowling_out/CaseBowling__Dp.vtk"));
+    assert_eq!(ours.len(), theirs.len(), "polygon count");
+    let close = |a: &[[f64; 3]], b: &[[f64; 3]]| {
+        let near = |p: &[f64; 3], q: &[f64; 3]| (0..3).all(|k| (p[k] - q[k]).abs() <= 1e-6);
+        a.len() == b.len() && a.iter().all(|p| b.iter().any(|q| near(p, q)))
+    };
+    let mut unmatched: Vec<&(u32, Vec<[f64; 3]>)> = ours.iter().collect();
+    let mut same_winding = 0;
+    for (mk, corners) in &theirs {
+        let found = unmatched
+            .iter()
+            .position(|(m, c)| m == mk && close(c, corners))
+            .unwrap_or_else(|| panic!("GenCase's Mk {mk} polygon {corners:?} is not ours"));
+        let n = |c: &[[f64; 3]]| {
+            let (a, b, d) = (c[0], c[1], c[2]);
+            let (u, v) = (
+                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+                [d[0] - a[0], d[1] - a[1], d[2] - a[2]],
+            );
+            [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ]
+        };
+        let (p, q) = (n(corners), n(&unmatched[found].1));
+        if p[0] * q[0] + p[1] * q[1] + p[2] * q[2] > 0.0 {
+            same_winding += 1;
+        }
+        unmatched.swap_remove(found);
+    }
+    assert_eq!(same_winding, theirs.len(), "polygons wound as GenCase's");
+    let radii: Vec<f64> = theirs
+        .iter()
+        .filter(|(mk, _)| *mk == 19)
+        .flat_map(|(_, c)| c.iter().map(|p| (p[0] - 0.3).hypot(p[2] - 1.4)))
+        .filter(|&r| r > 0.01)
+        .collect();
+    assert!(radii.iter().all(|r| (r - 0.256).abs() < 1e-6), "{radii:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -154,6 +154,18 @@ impl Lattice {
         (x - self.origin[a]) / self.dp
     }
 
+    /// The position of the node nearest to `p` (`⌊g + ½⌋` per axis, as drawing snaps points),
+    /// on the unbounded lattice; in 2D, y is not a lattice axis and is kept.
+    pub fn nearest_node(&self, p: [f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|a| {
+            if self.data2d && a == 1 {
+                p[a]
+            } else {
+                self.origin[a] + (self.grid_coord(a, p[a]) + 0.5).floor() * self.dp
+            }
+        })
+    }
+
     /// Type of the node at a linear index.
     pub fn node_type(&self, idx: usize) -> NodeType {
         decode(self.types[idx])

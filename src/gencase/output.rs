@@ -311,7 +311,15 @@ pub fn write_outputs(
         // report why.
         if let Ok(surfaces) = &f.surfaces {
             let path = super::shapeout::shape_path(base, &f.name);
-            write_atomic(&path, &super::shapeout::vtk_bytes(surfaces, &app))?;
+            let global_mk = |s: &Surface| match s.kind {
+                NodeType::Bound => case.mkconfig.bound_mk(s.mk),
+                NodeType::Fluid => case.mkconfig.fluid_mk(s.mk),
+                NodeType::Void => 0,
+            };
+            write_atomic(
+                &path,
+                &super::shapeout::vtk_bytes(surfaces, &app, &global_mk),
+            )?;
             vtkfiles.push(vtk_entry(case, &path, surfaces));
             files.push(path);
         }

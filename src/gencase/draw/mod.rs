@@ -339,9 +339,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 format,
                 ..
             } => {
-                let dp_error =
-                    unimpl("the lattice-adjusted shapes of setshapemode 'dp' are not implemented");
-                let mut files = surface::shapeout(file, st.shape_mode, &recorded, dp_error);
+                let mut files = surface::shapeout(file, st.shape_mode, &recorded);
                 if *format != crate::case::commands::ShapeFormat::Vtk {
                     for f in &mut files {
                         f.surfaces = Err(unimpl("only format=\"vtk\" shape files are written"));
@@ -417,12 +415,9 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             | C::Printf(_) => {}
             C::DrawBox { fill, geom, layers } => {
                 if st.drawshapes {
-                    record(
-                        &mut recorded,
-                        &st,
-                        box_surfaces(&st, lat.dp, *fill, geom, layers),
-                        &unimpl,
-                    );
+                    let s = box_surfaces(&st, lat.dp, *fill, geom, layers);
+                    let s = s.map(|v| v.into_iter().map(|s| on_lattice(lat, s)).collect());
+                    record(&mut recorded, &st, s, &unimpl);
                 }
                 let offsets = layer_offsets(layers).map_err(|w| unimpl(&w))?;
                 if !st.matrix.is_axis_aligned() {
@@ -541,7 +536,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                         }
                     }
                     if st.drawshapes {
-                        recorded.push(Recorded::Surface(mesh_surface(&st, &loaded.as_read)));
+                        recorded.push(on_lattice(lat, mesh_surface(&st, &loaded.as_read)));
                     }
                     if st.drawpoints && f.advanced {
                         let fill = f.autofill && st.mode != DrawMode::Face;
@@ -592,8 +587,9 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                             points,
                             extrude,
                             layers,
-                        } => extrude_surfaces(&st, lat.dp, points, *extrude, layers, None),
-                        other => primitive_surfaces(&st, other),
+                        } => extrude_surfaces(&st, lat.dp, points, *extrude, layers, None)
+                            .map(|v| v.into_iter().map(|s| on_lattice(lat, s)).collect()),
+                        other => lattice_primitive(&st, lat, other),
                     };
                     record(&mut recorded, &st, s, &unimpl);
                 }
@@ -622,12 +618,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                     })?;
                 let mesh = built.grid.mesh(&st.matrix);
                 if st.drawshapes {
-                    record(
-                        &mut recorded,
-                        &st,
-                        Ok(vec![mesh_surface(&st, &mesh)]),
-                        &unimpl,
-                    );
+                    recorded.push(on_lattice(lat, mesh_surface(&st, &mesh)));
                 }
                 if st.drawpoints {
                     let mut p = painter(lat, st.mk.current, &st.mk, at)?;
@@ -656,7 +647,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                     mesh.flip();
                 }
                 if st.drawshapes {
-                    recorded.push(Recorded::Surface(mesh_surface(&st, &mesh)));
+                    recorded.push(on_lattice(lat, mesh_surface(&st, &mesh)));
                 }
                 if st.drawpoints {
                     let mut p = painter(lat, st.mk.current, &st.mk, at)?;
@@ -765,7 +756,9 @@ fn free_draw(
     };
     let vdps = layer_offsets(layers).map_err(|w| unimpl(&w))?;
     if st.drawshapes {
-        record(recorded, st, surfaces, &unimpl);
+        // Free particles are not snapped: the shapes they are drawn from are the given ones.
+        let drawn = surfaces.map(|v| v.into_iter().map(as_given).collect());
+        record(recorded, st, drawn, &unimpl);
     }
     if !st.drawpoints {
         return Ok(());
@@ -857,11 +850,11 @@ fn shape_recorded(c: &Command) -> bool {
 fn record(
     recorded: &mut Vec<Recorded>,
     st: &State,
-    surfaces: Result<Vec<Surface>, String>,
+    surfaces: Result<Vec<Recorded>, String>,
     unimpl: &dyn Fn(&str) -> GenError,
 ) {
     match surfaces {
-        Ok(v) => recorded.extend(v.into_iter().map(Recorded::Surface)),
+        Ok(v) => recorded.extend(v),
         Err(why) => recorded.push(Recorded::Missing {
             kind: st.mk.current,
             error: unimpl(&format!("drawshapes: {why}")),
@@ -888,6 +881,96 @@ fn primitive_surfaces(st: &State, c: &Command) -> Result<Vec<Surface>, String> {
         .map(|p| p.into_iter().map(|v| st.matrix.apply(v)).collect())
         .collect();
     Ok(vec![surface_of(st, &polys)])
+}
+
+/// A lattice-drawn surface with its drawn (`setshapemode dp`) form: its vertices snapped to the
+/// nodes they are drawn at ([`Surface::on_lattice`]).
+fn on_lattice(lat: &Lattice, actual: Surface) -> Recorded {
+    let dp = actual.on_lattice(|p| lat.nearest_node(p));
+    Recorded::Surface { actual, dp }
+}
+
+/// A surface whose drawn form is itself (free drawing, whose particles are not snapped).
+fn as_given(actual: Surface) -> Recorded {
+    Recorded::Surface {
+        dp: actual.clone(),
+        actual,
+    }
+}
+
+/// The recorded surfaces of a lattice-drawn primitive other than a box or an open extrusion:
+/// [`primitive_surfaces`] as given, and as drawn. The drawn form of a sphere, an ellipsoid or a
+/// cylinder is the surface that bounds its drawn nodes: its centre (axis points) snapped, its
+/// radius (each semi-axis) the drawn one plus [`shapes::SURFACE_DP`] dp, the caps of a cylinder
+/// kept at its snapped axis points. Evidence: CaseBowling's `_Dp.vtk` (the one GenCase shape
+/// file of the corpus) has its cylinder of radius 25 dp at 25.6 dp, the caps at the axis
+/// points; spheres and ellipsoids follow the cylinder (deltasph's reading, no reference draws
+/// one in `dp` mode). Every other primitive's drawn form has its vertices snapped.
+fn lattice_primitive(st: &State, lat: &Lattice, c: &Command) -> Result<Vec<Recorded>, String> {
+    let actual = primitive_surfaces(st, c)?;
+    let Some(polys) = round_drawn_polygons(st, lat, c)? else {
+        return Ok(actual.into_iter().map(|s| on_lattice(lat, s)).collect());
+    };
+    let polys: Vec<Vec<Xyz>> = polys
+        .into_iter()
+        .map(|p| p.into_iter().map(|v| st.matrix.apply(v)).collect())
+        .collect();
+    let dp = surface_of(st, &polys);
+    Ok(actual
+        .into_iter()
+        .map(|actual| Recorded::Surface {
+            actual,
+            dp: dp.clone(),
+        })
+        .collect())
+}
+
+/// The drawn polygons (local coordinates) of a sphere, an ellipsoid or a cylinder, as
+/// [`lattice_primitive`] describes them; `None` for other commands.
+fn round_drawn_polygons(
+    st: &State,
+    lat: &Lattice,
+    c: &Command,
+) -> Result<Option<Vec<Vec<Xyz>>>, String> {
+    if !matches!(
+        c,
+        Command::DrawSphere { .. } | Command::DrawEllipsoid { .. } | Command::DrawCylinder { .. }
+    ) {
+        return Ok(None);
+    }
+    let m = &st.matrix;
+    let inverse = m
+        .inverse()
+        .ok_or("the transform matrix has a zero scale, so the shape has no drawn form")?;
+    let snapped = |p: Xyz| inverse.apply(lat.nearest_node(m.apply(p)));
+    // A length of `grid` dp in the local frame (the matrix' mean scale, as drawing takes it).
+    let local = |grid: f64| grid / shapes::grid_len(lat, m, 1.0);
+    let grow = shapes::SURFACE_DP;
+    Ok(match c {
+        Command::DrawSphere { radius, center, .. } => {
+            let r = local(shapes::grid_len(lat, m, *radius) + grow);
+            Some(polygons::sphere(snapped(*center), r, st.sides.sphere))
+        }
+        Command::DrawEllipsoid { radius, points } => {
+            let (centre, r) = ellipsoid::semi_axes(*radius, points)?;
+            let r: Xyz = std::array::from_fn(|k| r[k] + grow * lat.dp / m.axis_scale(k));
+            Some(polygons::ellipsoid(snapped(centre), r, st.sides.sphere))
+        }
+        Command::DrawCylinder {
+            radius, mask, axis, ..
+        } => {
+            let r = shapes::cylinder_grid_radius(shapes::grid_len(lat, m, *radius)) + grow;
+            let caps = [mask & (1 << 1) == 0, mask & (1 << 2) == 0];
+            Some(polygons::cylinder(
+                snapped(axis[0]),
+                snapped(axis[1]),
+                local(r),
+                caps,
+                st.sides.cylinder,
+            ))
+        }
+        _ => None,
+    })
 }
 
 /// The surface of a mesh (already in world coordinates): its triangles.

@@ -14,7 +14,9 @@
 //!   with its centre: CaseDemolisher's four rods with `mask="1"` give 192 shapes, 196 points.
 //! - `drawprism`, `drawbeach` and closed `drawextrude`: the faces of the node shape
 //!   ([`super::shapes::prism`]'s numbering and `mask`), each side one quad and each base a fan
-//!   of triangles from its first point; coincident points are one point. CaseMoorings3D's
+//!   of triangles from its first point; coincident points are one point. A beach's faces are
+//!   wound into its profile, towards the water above the slope (CaseBowling's `_Dp.vtk`: its
+//!   slope's normal points up). CaseMoorings3D's
 //!   5-point prism with `mask="6 | 7"` gives 9 shapes and 10 points (two 3-triangle fans and
 //!   three quads); CasePistonBeach_REG's 4-point profile with a repeated point and
 //!   `mask="1 | 2 | 6 | 7"` gives 3 shapes and 6 points.
@@ -269,7 +271,11 @@ pub fn of_command(c: &Command, sides: Sides) -> Result<Vec<Vec<Xyz>>, String> {
             let (a, b) = points.split_at(points.len() / 2);
             prism(a, b, *mask)
         }
-        C::DrawBeach { mask, points } => prism(points, &super::shapes::beach_mirror(points), *mask),
+        C::DrawBeach { mask, points } => {
+            let mut faces = prism(points, &super::shapes::beach_mirror(points), *mask);
+            faces.iter_mut().for_each(|f| f.reverse());
+            faces
+        }
         C::DrawExtrude {
             closed: true,
             points,

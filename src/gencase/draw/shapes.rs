@@ -32,7 +32,8 @@
 //!   unused 9). A side quad `p_i p_{i+1} q_{i+1} q_i` is split along `p_i`–`q_{i+1}` (CaseShip,
 //!   see above; the other diagonal would need 0.625 dp). Bases are fans from their first point.
 //! - `drawbeach`: the profile (at `y = Y`) is a prism whose second base is the profile at
-//!   `−Y`, with the prism's face numbering and mask (CaseBowling `1|2|5` hides the closing side
+//!   `y = 0` (CaseBowling's `_Dp.vtk`: its beach at y = 2 spans y 0..2), with the prism's face
+//!   numbering and mask (CaseBowling `1|2|5` hides the closing side
 //!   of its 3-point profile: GenCase draws the slope and the bottom only, 530 nodes).
 //! - `<layers vdp="…">` on an open `drawextrude`: one strip set per value, the snapped profile
 //!   offset by `vdp` dp along the strips' normal `segment × extrude` (so negative values go to
@@ -450,9 +451,9 @@ pub(super) fn extruded(points: &[Xyz], extrude: Xyz) -> Vec<Xyz> {
         .collect()
 }
 
-/// A `drawbeach`'s second base: its profile mirrored in y (`y → −y`).
+/// A `drawbeach`'s second base: its profile moved to `y = 0`.
 pub(super) fn beach_mirror(points: &[Xyz]) -> Vec<Xyz> {
-    points.iter().map(|p| [p[0], -p[1], p[2]]).collect()
+    points.iter().map(|p| [p[0], 0.0, p[2]]).collect()
 }
 
 /// A prism between the bases `p` and `q` (same length), with the faces of `mask` hidden (see

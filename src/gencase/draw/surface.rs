@@ -64,6 +64,44 @@ impl Surface {
         }
     }
 
+    /// The surface as drawn on the lattice (`setshapemode dp`): every vertex moved by `snap`
+    /// (to its nearest node), vertices that meet merged, and polygons whose corners all meet
+    /// dropped with the vertices only they used; a polygon with some corners left apart keeps
+    /// its cell, repeated corners included. Evidence: GenCase's `_Dp` logs keep every shape and
+    /// point count of the primitives whose vertices are nodes; CaseOWSC3D loses 89 of its 602
+    /// shapes (321 → 70 points) and CaseImpellersNN 40 of its 936 (516 → 352), while
+    /// CaseML_CIEM (5778 → 3066 points) and CaseZipLine (137 → 129) keep all their shapes.
+    pub fn on_lattice(&self, snap: impl Fn(Xyz) -> Xyz) -> Surface {
+        let moved: Vec<Xyz> = self.vertices.iter().map(|&v| snap(v)).collect();
+        let mut vertices: Vec<Xyz> = Vec::new();
+        let mut index: std::collections::HashMap<[u64; 3], u32> = Default::default();
+        let mut polygons = Vec::with_capacity(self.polygons.len());
+        for poly in &self.polygons {
+            let corners: Vec<Xyz> = poly.iter().map(|&i| moved[i as usize]).collect();
+            if corners.iter().all(|c| *c == corners[0]) {
+                continue;
+            }
+            let idx = corners
+                .into_iter()
+                .map(|v| {
+                    *index
+                        .entry(v.map(|c| (c + 0.0).to_bits()))
+                        .or_insert_with(|| {
+                            vertices.push(v);
+                            (vertices.len() - 1) as u32
+                        })
+                })
+                .collect();
+            polygons.push(idx);
+        }
+        Surface {
+            kind: self.kind,
+            mk: self.mk,
+            vertices,
+            polygons,
+        }
+    }
+
     /// The unit normal of polygon `i` (Newell's method; zero for a degenerate polygon).
     pub fn normal(&self, i: usize) -> Xyz {
         let p = &self.polygons[i];
@@ -121,8 +159,13 @@ pub fn row_at_y(p: &[Xyz], q: &[Xyz], y: f64) -> Option<Vec<Xyz>> {
 /// What one draw command left for `shapeout`: its surfaces, or why they could not be recorded.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Recorded {
-    /// The surface of one primitive (or one layer of it).
-    Surface(Surface),
+    /// The surface of one primitive (or one layer of it), as given and as drawn on the lattice.
+    Surface {
+        /// The surface with the case's dimensions (`setshapemode actual`).
+        actual: Surface,
+        /// The surface the particles were drawn from (`setshapemode dp`, see [`Surface::on_lattice`]).
+        dp: Surface,
+    },
     /// A command whose surface is not implemented.
     Missing {
         /// What the command drew.
@@ -135,7 +178,7 @@ pub enum Recorded {
 impl Recorded {
     fn kind(&self) -> NodeType {
         match self {
-            Recorded::Surface(s) => s.kind,
+            Recorded::Surface { actual, .. } => actual.kind,
             Recorded::Missing { kind, .. } => *kind,
         }
     }
@@ -150,40 +193,66 @@ pub struct ShapeFile {
     pub surfaces: Result<Vec<Surface>, GenError>,
 }
 
-/// The files of `shapeout file` under `mode`: `<file>_Actual` for `actual` (or `real`) and
-/// `<file>_Dp` for `dp`, each with the recorded shapes of the kinds `mode` selects. The
-/// lattice-adjusted `_Dp` shapes are not implemented: that file carries the error.
-pub fn shapeout(
-    file: &str,
-    mode: ShapeMode,
-    recorded: &[Recorded],
-    dp_error: GenError,
-) -> Vec<ShapeFile> {
+/// The files of `shapeout file` under `mode`: `<file>_Actual` for `actual` (or `real`) with the
+/// recorded surfaces as given, and `<file>_Dp` for `dp` with them as drawn, each holding the
+/// shapes of the kinds `mode` selects.
+pub fn shapeout(file: &str, mode: ShapeMode, recorded: &[Recorded]) -> Vec<ShapeFile> {
     let wanted = |k: NodeType| match k {
         NodeType::Bound => mode.contains(ShapeMode::BOUND),
         NodeType::Fluid => mode.contains(ShapeMode::FLUID),
         NodeType::Void => mode.contains(ShapeMode::VOID),
     };
+    let actual = mode.contains(ShapeMode::ACTUAL) || mode.contains(ShapeMode::REAL);
+    let variants = [
+        (actual, "_Actual", false),
+        (mode.contains(ShapeMode::DP), "_Dp", true),
+    ];
     let mut out = Vec::new();
-    if mode.contains(ShapeMode::ACTUAL) || mode.contains(ShapeMode::REAL) {
+    for (_, suffix, drawn) in variants.into_iter().filter(|v| v.0) {
         let mut surfaces = Ok(Vec::new());
         for r in recorded.iter().filter(|r| wanted(r.kind())) {
             match (r, &mut surfaces) {
-                (Recorded::Surface(s), Ok(v)) => v.push(s.clone()),
+                (Recorded::Surface { actual, dp }, Ok(v)) => {
+                    v.push(if drawn { dp.clone() } else { actual.clone() })
+                }
                 (Recorded::Missing { error, .. }, Ok(_)) => surfaces = Err(error.clone()),
                 (_, Err(_)) => {}
             }
         }
         out.push(ShapeFile {
-            name: format!("{file}_Actual"),
+            name: format!("{file}{suffix}"),
             surfaces,
         });
     }
-    if mode.contains(ShapeMode::DP) {
-        out.push(ShapeFile {
-            name: format!("{file}_Dp"),
-            surfaces: Err(dp_error),
-        });
-    }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Snapping to a unit lattice merges corners that meet, keeps a polygon with two corners
+    /// left apart as it is, and drops one (and the point only it used) that shrinks to a point.
+    #[test]
+    fn on_lattice_merges_met_corners_and_drops_collapsed_polygons() {
+        let s = Surface {
+            kind: NodeType::Bound,
+            mk: 1,
+            vertices: vec![
+                [0.1, 0.0, 0.0],
+                [-0.2, 0.0, 0.0],
+                [1.1, 0.0, 0.0],
+                [1.0, 1.2, 0.0],
+                [5.2, 5.0, 5.0],
+                [4.9, 5.1, 5.0],
+                [5.0, 5.0, 4.8],
+            ],
+            polygons: vec![vec![0, 2, 3], vec![0, 1, 2], vec![4, 5, 6]],
+        };
+        let d = s.on_lattice(|p| p.map(|c: f64| (c + 0.5).floor()));
+        assert_eq!(d.vertices, vec![[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
+        // The second triangle keeps two distinct corners, the third collapses.
+        assert_eq!(d.polygons, vec![vec![0, 1, 2], vec![0, 0, 1]]);
+        assert_eq!((d.kind, d.mk), (NodeType::Bound, 1));
+    }
 }
