@@ -3,10 +3,6 @@
 //! files) and the per-mk counts of the mesh-drawn mks are compared with the processed
 //! `<Case>.xml` blocks.
 //!
-//! Commands deltasph does not implement yet (`drawcylinder`, `drawprism`, `drawline`) are
-//! dropped first: in these cases they are all drawn *before* the meshes, so they cannot take
-//! nodes from a mesh (last drawn wins); only the fluid and those primitives' own counts change.
-//!
 //! deltasph's surface rule (vertices snapped to their nearest nodes, then nodes within 0.6 dp of
 //! a snapped triangle, see `src/gencase/draw/mesh.rs`) is not known to be GenCase's exact rule.
 //! The table below records, per mesh mk, GenCase's count and ours; the test fails when ours
@@ -14,11 +10,10 @@
 //! (ours − GenCase) and what explains them:
 //! - exact: CaseML_CIEM's structure and beach, CaseOWSC3D's tank and flap (with the interior
 //!   its `fillbox` adds), CaseImpellersNN's blades, CaseWavemaker2D's ramp, CaseZipLine mk 4;
-//! - inclined faces (CaseWaveRunup's slope and blocks, CasePump's moving part): +0.3%, −2.4%
-//!   and −1.6%; GenCase still draws a few more nodes on some inclined faces (the cause is not
-//!   known: 0.65 dp overshoots to +4.4% on CaseWaveRunup and breaks CaseWavemaker2D);
-//! - CasePump mkbound 0: its `fillbox mkbound="0"` is painted as bound 0 by deltasph's fill
-//!   (`src/gencase/draw/fill.rs`), where GenCase fills fluid mk 1: the row counts the fluid;
+//! - inclined faces (CaseWaveRunup's slope and blocks, CasePump's two parts): +0.3%, −2.4%,
+//!   −1.4% and −1.6%; GenCase still draws a few more nodes on some inclined faces (the cause is
+//!   not known: 0.65 dp overshoots to +4.4% on CaseWaveRunup and breaks CaseWavemaker2D).
+//!   CasePump's fluid, filled inside both parts, is 758344 against GenCase's 758180 (+0.02%);
 //! - small ragdoll parts of CaseZipLine (26–204 nodes): −15% to 0%, a few nodes (1 to 7) short
 //!   on each, where a few nodes are a large share;
 //! - CasePelamis' segments include their interior (filled by the `fillbox` seeded inside each
@@ -49,7 +44,7 @@ const TABLE: &[(&str, u32, u32, u32)] = &[
     ("CasePelamis", 1, 655, 652), // -0.5%
     ("CasePelamis", 2, 655, 652), // -0.5%
     ("CasePelamis", 3, 660, 657), // -0.5%
-    ("CasePump", 0, 224797, 979909), // +335.9%
+    ("CasePump", 0, 224797, 221565), // -1.4%
     ("CasePump", 2, 26630, 26196), // -1.6%
     ("CaseWaveRunup", 40, 17337, 17387), // +0.3%
     ("CaseWaveRunup", 50, 20636, 20150), // -2.4%
@@ -65,13 +60,6 @@ const TABLE: &[(&str, u32, u32, u32)] = &[
     ("CaseZipLine", 10, 40, 37), // -7.5%
     ("CaseZipLine", 11, 43, 42), // -2.3%
 ];
-
-fn unimplemented(c: &Command) -> bool {
-    matches!(
-        c,
-        Command::DrawCylinder { .. } | Command::DrawPrism { .. } | Command::DrawLine(_)
-    )
-}
 
 #[test]
 fn mesh_counts_against_gencase() {
@@ -93,7 +81,7 @@ fn mesh_counts_against_gencase() {
     for name in cases {
         let def = corpus.join(format!("dualsphysics/{name}/{name}_Def.xml"));
         let reference = corpus.join(format!("reference-gencase-v5.0/{name}/{name}.xml"));
-        let mut c = case::load(&def, &LoadOptions::default()).case.unwrap();
+        let c = case::load(&def, &LoadOptions::default()).case.unwrap();
         let want = case::load(&reference, &LoadOptions::default())
             .case
             .unwrap()
@@ -110,7 +98,6 @@ fn mesh_counts_against_gencase() {
                 _ => {}
             }
         }
-        c.program.retain(|at| !unimplemented(&at.command));
         let g = gencase::generate(&c, &GenOptions::default()).unwrap();
         for m in mesh_mks {
             let count = |blocks: &[deltasph::case::processed::ParticleBlock]| {

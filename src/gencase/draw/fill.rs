@@ -6,7 +6,12 @@
 //!   reported as warnings, and so is a `fillpoint`/`fillvoidpoint` that reaches the lattice's
 //!   edge (its seed is not enclosed: no reference case does either).
 //! - The fill spreads through the six face neighbours (x±1, y±1, z±1) over nodes whose type is
-//!   listed in `<modefill>`, and gives them the fill's mk.
+//!   listed in `<modefill>`, and gives them the current mk. A `mkfluid` (`mkbound`) attribute
+//!   limits the fluid (boundary) nodes it may spread over to that mk, as on `redraw`; it does
+//!   not change what is painted. Evidence: CasePump's `fillbox mkbound="0"` with `<modefill>
+//!   void` after `setmkfluid mk="1"`, where GenCase's 758180 nodes are fluid mk 1 and its
+//!   boundary mk 0 holds the mesh's nodes only; CaseBathymetryWalls' `setmkvoid` + `redraw
+//!   mkbound="1"` erases its mk 1 nodes.
 //! - `fillbox` limits the fill to the box's snapped node range (`drawbox`'s rule, ties up)
 //!   minus its border nodes: `snap(lo)+1 ..= snap(hi)−1` per axis. Evidence: CaseFloating fills the
 //!   tank 0..16 × 0..6 × 0..4 at dp 0.1 from −1 (grid z bound exactly 50) and GenCase gives
@@ -28,15 +33,17 @@
 
 use super::matrix::Affine;
 use super::{Painter, Span};
-use crate::case::commands::{BoxGeom, BoxLimitMode, ModeFill, NodeType, Xyz};
+use crate::case::commands::{BoxGeom, BoxLimitMode, MkOverride, ModeFill, NodeType, Xyz};
 use crate::gencase::lattice::Lattice;
 
-/// Whether a node of type `t` may be filled under `mode`.
-fn fillable(mode: ModeFill, t: NodeType) -> bool {
+/// Whether a node of type `t` and mk `mk` may be filled under `mode`, its fluid or boundary
+/// nodes limited to the mk `only` names for their type, if any.
+fn fillable(mode: ModeFill, only: &MkOverride, t: NodeType, mk: u16) -> bool {
+    let of_mk = |m: Option<u32>| m.is_none_or(|m| m == u32::from(mk));
     match t {
         NodeType::Void => mode.contains(ModeFill::VOID),
-        NodeType::Fluid => mode.contains(ModeFill::FLUID),
-        NodeType::Bound => mode.contains(ModeFill::BOUND),
+        NodeType::Fluid => mode.contains(ModeFill::FLUID) && of_mk(only.mkfluid),
+        NodeType::Bound => mode.contains(ModeFill::BOUND) && of_mk(only.mkbound),
     }
 }
 
@@ -164,11 +171,13 @@ pub(super) enum FloodOutcome {
     Filled { nodes: usize, reached_edge: bool },
 }
 
-/// Flood-fills from `seed` within `region` (clipped to the lattice) with the painter's paint.
+/// Flood-fills from `seed` within `region` (clipped to the lattice) with the painter's paint,
+/// over the nodes `mode` and `only` allow ([`fillable`]).
 pub(super) fn flood(
     p: &mut Painter<'_>,
     seed: [f64; 3],
     mode: ModeFill,
+    only: &MkOverride,
     region: &Region,
 ) -> FloodOutcome {
     let dims = p.lat.dims;
@@ -181,7 +190,7 @@ pub(super) fn flood(
     }
     let start = p.lat.index(s.map(|v| v as usize));
     let seed_type = p.lat.node_type(start);
-    if !fillable(mode, seed_type) {
+    if !fillable(mode, only, seed_type, p.lat.mk(start)) {
         return FloodOutcome::SeedNotFillable(seed_type);
     }
     let (mut nodes, mut reached_edge) = (0usize, false);
@@ -211,7 +220,7 @@ pub(super) fn flood(
                     idx - strides[a]
                 };
                 let (w, b) = (next / 64, 1u64 << (next % 64));
-                if seen[w] & b == 0 && fillable(mode, p.lat.node_type(next)) {
+                if seen[w] & b == 0 && fillable(mode, only, p.lat.node_type(next), p.lat.mk(next)) {
                     seen[w] |= b;
                     stack.push(next);
                 }

@@ -450,22 +450,21 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 geom,
             } => {
                 check_modefill(*mode).map_err(|w| unimpl(&w))?;
-                let (t, m) = fill_paint(&st.mk, mk);
-                let mut p = painter(lat, t, &m, at)?;
+                let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                 let region = fill::Region::of_box(&p, &st.matrix, geom, st.boxlimit)
                     .map_err(|w| invalid(&w))?;
                 rotated_box_notice(&mut notices, at, &region);
-                let outcome = fill::flood(&mut p, st.matrix.apply(*seed), *mode, &region);
+                let outcome = fill::flood(&mut p, st.matrix.apply(*seed), *mode, mk, &region);
                 notices.extend(fill_notice(at, *seed, outcome, false));
             }
             C::FillPoint { seed, mode, mk } => {
                 check_modefill(*mode).map_err(|w| unimpl(&w))?;
-                let (t, m) = fill_paint(&st.mk, mk);
-                let mut p = painter(lat, t, &m, at)?;
+                let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                 let outcome = fill::flood(
                     &mut p,
                     st.matrix.apply(*seed),
                     *mode,
+                    mk,
                     &fill::Region::whole(),
                 );
                 notices.extend(fill_notice(at, *seed, outcome, true));
@@ -473,8 +472,13 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             C::FillVoidPoint(seed) => {
                 let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                 let mode = crate::case::commands::ModeFill::VOID;
-                let outcome =
-                    fill::flood(&mut p, st.matrix.apply(*seed), mode, &fill::Region::whole());
+                let outcome = fill::flood(
+                    &mut p,
+                    st.matrix.apply(*seed),
+                    mode,
+                    &MkOverride::default(),
+                    &fill::Region::whole(),
+                );
                 notices.extend(fill_notice(at, *seed, outcome, true));
             }
             C::Redraw(sel) => {
@@ -1170,17 +1174,6 @@ fn mk_set(mut s: MkState, t: NodeType, mk: u32) -> MkState {
         NodeType::Void => {}
     }
     s
-}
-
-/// The paint of a fill command: its explicit mk, else the current one.
-fn fill_paint(cur: &MkState, mk: &MkOverride) -> (NodeType, MkState) {
-    let mut s = *cur;
-    if let Some(m) = mk.mkfluid {
-        s = mk_set(s, NodeType::Fluid, m);
-    } else if let Some(m) = mk.mkbound {
-        s = mk_set(s, NodeType::Bound, m);
-    }
-    (s.current, s)
 }
 
 /// A warning about a command that ran but probably not as the user meant (a fill that filled

@@ -168,17 +168,63 @@ fn fillbox_floods_inside_the_box_border_only() {
     run(&mut l, &p).unwrap();
     assert_eq!(count(&l, NodeType::Fluid, 2), 343);
     // fillpoint from outside the tank floods every other void node.
-    let p = prog(vec![Command::FillPoint {
-        seed: [0.0; 3],
-        mode: ModeFill::VOID,
-        mk: MkOverride {
-            mkfluid: Some(5),
-            mkbound: None,
+    let p = prog(vec![
+        Command::SetMkFluid(5),
+        Command::FillPoint {
+            seed: [0.0; 3],
+            mode: ModeFill::VOID,
+            mk: MkOverride::default(),
         },
-    }]);
+    ]);
     run(&mut l, &p).unwrap();
     let walls = 9usize.pow(3) - 7usize.pow(3);
     assert_eq!(count(&l, NodeType::Fluid, 5), 11usize.pow(3) - 343 - walls);
+}
+
+/// A fill's `mkbound`/`mkfluid` limit the boundary/fluid nodes it may spread over to that mk and
+/// never change what it paints (the current mk): CasePump's `fillbox mkbound="0"` over void
+/// nodes paints fluid, and a fill over void and boundary nodes with `mkbound="1"` crosses the
+/// mk 1 wall and stops at the mk 0 wall.
+#[test]
+fn fill_mk_attributes_select_the_nodes_filled_over_not_the_paint() {
+    // Two nested tanks: walls of mk 0 at nodes 1 and 9, of mk 1 at nodes 3 and 7.
+    let mut l = lattice([0.0; 3], [1.0; 3], 0.1);
+    let walls = BoxFill {
+        solid: false,
+        faces: Faces::ALL,
+    };
+    let only_bound = |m: u32| MkOverride {
+        mkfluid: None,
+        mkbound: Some(m),
+    };
+    let fill = |mode: ModeFill, mk: MkOverride| Command::FillPoint {
+        seed: [0.5; 3],
+        mode,
+        mk,
+    };
+    let inner = 3usize.pow(3); // nodes 4..=6
+    let ring = 5usize.pow(3) - inner; // the mk 1 walls, nodes 3..=7
+    let between = 7usize.pow(3) - 5usize.pow(3); // nodes 2..=8 outside the mk 1 walls
+    let p = prog(vec![
+        Command::SetDrawMode(DrawMode::Full),
+        Command::SetMkBound(0),
+        bx(walls, [0.1; 3], [0.8; 3]),
+        Command::SetMkBound(1),
+        bx(walls, [0.3; 3], [0.4; 3]),
+        Command::SetMkFluid(2),
+        fill(ModeFill::VOID, only_bound(0)),
+    ]);
+    run(&mut l, &p).unwrap();
+    assert_eq!(count(&l, NodeType::Fluid, 2), inner);
+    assert_eq!(count(&l, NodeType::Bound, 0), 9usize.pow(3) - 7usize.pow(3));
+    let p = prog(vec![
+        Command::SetMkFluid(3),
+        fill(ModeFill::VOID | ModeFill::FLUID | ModeFill::BOUND, only_bound(1)),
+    ]);
+    run(&mut l, &p).unwrap();
+    assert_eq!(count(&l, NodeType::Fluid, 3), inner + ring + between);
+    assert_eq!(count(&l, NodeType::Bound, 1), 0);
+    assert_eq!(count(&l, NodeType::Bound, 0), 9usize.pow(3) - 7usize.pow(3));
 }
 
 /// The lattice's nodes of type `t`, as a set of node coordinates.
