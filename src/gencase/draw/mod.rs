@@ -504,11 +504,6 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                 redraw::redraw_near(&mut p, near, Some(&region));
             }
             C::DrawFile(f) => {
-                if f.polyselec.is_some() && f.advanced {
-                    return Err(unimpl(
-                        "<polyselec> with advanced=\"true\" is not implemented",
-                    ));
-                }
                 let clip =
                     |t: &_| matches!(t, crate::case::commands::FileTransform::ClipDomain { .. });
                 if f.transforms.iter().any(clip) {
@@ -529,7 +524,8 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                     })?;
                     let loaded = cells.surface;
                     if st.drawpoints && !(cells.points.is_empty() && cells.lines.is_empty()) {
-                        // <polyselec>'s vertices and lines, drawn as drawpoints and drawlines.
+                        // <polyselec>'s vertices and lines, drawn as drawpoints and drawlines
+                        // (with `advanced` too: its band is the selected polygons').
                         let mut p = painter(lat, st.mk.current, &st.mk, at)?;
                         let mut cmds = vec![Command::DrawPoints(cells.points)];
                         cmds.extend(cells.lines.into_iter().map(Command::DrawLines));

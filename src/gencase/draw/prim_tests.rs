@@ -674,15 +674,15 @@ fn polyselec_draws_the_selected_vtk_cells_only() {
          POLYGONS 3 15\n3 0 1 2\n4 3 4 5 6\n5 7 8 9 10 11\n",
     )
     .unwrap();
-    let draw = |sel: PolySelect| {
+    let draw_file = |file: &std::path::Path, sel: Option<PolySelect>, advanced: bool| {
         let mut l = lattice([0.0; 3], [3.05; 3], 0.1);
         let f = crate::case::commands::DrawFile {
             format: crate::case::commands::MeshFormat::Vtk,
-            file: file.clone(),
+            file: file.to_path_buf(),
             autofill: false,
-            advanced: false,
+            advanced,
             reverse: false,
-            polyselec: Some(sel),
+            polyselec: sel,
             transforms: Vec::new(),
             import_scale: 1.0,
             import_y_up: false,
@@ -695,6 +695,7 @@ fn polyselec_draws_the_selected_vtk_cells_only() {
         run(&mut l, &prog(cmds)).unwrap();
         nodes_of(&l, NodeType::Bound)
     };
+    let draw = |sel: PolySelect| draw_file(&file, Some(sel), false);
     let within = |n: &[usize; 3], x: (usize, usize), y: (usize, usize)| {
         (x.0..=x.1).contains(&n[0]) && (y.0..=y.1).contains(&n[1]) && n[2] == 5
     };
@@ -729,5 +730,18 @@ fn polyselec_draws_the_selected_vtk_cells_only() {
     };
     assert!(line.iter().all(|n| off_line(n) <= 0.6 + 1e-9), "{line:?}");
     assert!(line.iter().filter(|n| n[2] == 5).count() == 1);
+    // With `advanced`, the band is the selected polygons' (the same nodes as the polygons
+    // alone in a file drawn with `advanced`), and the selected points are drawn as points.
+    let polygons_only = dir.join("polygons.vtk");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let cut = text.find("VERTICES").unwrap();
+    let tail = &text[text.find("POLYGONS").unwrap()..];
+    std::fs::write(&polygons_only, format!("{}{tail}", &text[..cut])).unwrap();
+    let banded = draw_file(&polygons_only, None, true);
+    assert!(banded.len() > all.len() / 2, "{} nodes", banded.len());
+    let selected = draw_file(&file, Some(PolySelect::POLYGONS), true);
+    assert_eq!(selected, banded);
+    let points = draw_file(&file, Some(PolySelect::POINTS), true);
+    assert_eq!(points, vec![[25, 25, 20], [25, 25, 25]]);
     let _ = std::fs::remove_dir_all(&dir);
 }

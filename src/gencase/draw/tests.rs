@@ -219,7 +219,10 @@ fn fill_mk_attributes_select_the_nodes_filled_over_not_the_paint() {
     assert_eq!(count(&l, NodeType::Bound, 0), 9usize.pow(3) - 7usize.pow(3));
     let p = prog(vec![
         Command::SetMkFluid(3),
-        fill(ModeFill::VOID | ModeFill::FLUID | ModeFill::BOUND, only_bound(1)),
+        fill(
+            ModeFill::VOID | ModeFill::FLUID | ModeFill::BOUND,
+            only_bound(1),
+        ),
     ]);
     run(&mut l, &p).unwrap();
     assert_eq!(count(&l, NodeType::Fluid, 3), inner + ring + between);
