@@ -47,8 +47,19 @@ fn displacement_x(t: f64, start: f64, end: f64) -> f64 {
     x
 }
 
+/// The table as `<acctimes>` rows (`inline`) or as an `<acctimesfile>` CSV beside the
+/// definition, which a run into another directory must find there (GenCase copies it).
 #[test]
 fn free_blocks_follow_the_table_inside_its_window_and_untargeted_blocks_stay() {
+    free_blocks_follow_the_table(true);
+}
+
+#[test]
+fn an_acctimesfile_beside_the_definition_runs_into_another_directory() {
+    free_blocks_follow_the_table(false);
+}
+
+fn free_blocks_follow_the_table(inline: bool) {
     let dp = 0.01;
     let (start, end, tmax) = (0.05, 0.25, 0.3);
     let commands = r#"          <setmkfluid mk="0" />
@@ -86,22 +97,42 @@ fn free_blocks_follow_the_table_inside_its_window_and_untargeted_blocks_stay() {
         r#"<speedsystem value="0" auto="true" />"#,
         r#"<speedsystem value="1" auto="false" />"#,
     );
+    let rows = [(0.0, 0.0), (0.1, 2.0), (0.2, 2.0), (0.3, 0.0)];
+    let table = if inline {
+        let rows: String = rows
+            .iter()
+            .map(|(t, a)| format!("\n            <timevalue time=\"{t}\" linx=\"{a}\" />"))
+            .collect();
+        format!("<acctimes>{rows}\n          </acctimes>")
+    } else {
+        r#"<acctimesfile value="acc.csv" />"#.to_string()
+    };
     let special = format!(
         r#"      <accinputs>
         <accinput mkfluid="0">
           <time start="{start}" end="{end}" />
           <acccentre x="0" y="0" z="0" />
           <globalgravity value="1" />
-          <acctimes>
-            <timevalue time="0" linx="0" />
-            <timevalue time="0.1" linx="2" />
-            <timevalue time="0.2" linx="2" />
-            <timevalue time="0.3" linx="0" />
-          </acctimes>
+          {table}
         </accinput>
       </accinputs>"#
     );
-    let dir = temp_dir("accinput-free");
+    let dir = temp_dir(if inline {
+        "accinput-free"
+    } else {
+        "accinput-file"
+    });
+    let csv: String = rows
+        .iter()
+        .map(|(t, a)| format!("{t};{a};0;0;0;0;0\n"))
+        .collect();
+    std::fs::write(
+        dir.join("acc.csv"),
+        format!(
+            "#Time;LinearAccX;LinearAccY;LinearAccZ;AngularAccX;AngularAccY;AngularAccZ\n{csv}"
+        ),
+    )
+    .expect("write the table");
     let out = run_definition(&dir, "Free", &with_special(&xml, &special), &["-cpu"]);
     let all = parts(&out);
     let by_id = |d: &deltasph::io::particles::ParticleData| {

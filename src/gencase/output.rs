@@ -385,9 +385,9 @@ pub fn write_outputs(
     })
 }
 
-/// Copies the data files the case names (motion files, `DtFixedFile`) into the output directory,
-/// as GenCase does, so that the processed `<Case>.xml` (which keeps the names as written) runs
-/// from there. Absolute names and files already in place are left alone.
+/// Copies the data files the case names (motion files, `DtFixedFile`, `<accinput>` tables) into
+/// the output directory, as GenCase does, so that the processed `<Case>.xml` (which keeps the
+/// names as written) runs from there. Absolute names and files already in place are left alone.
 fn copy_data_files(case: &Case, base: &Path) -> std::io::Result<Vec<PathBuf>> {
     let dir = base.parent().unwrap_or(Path::new("."));
     let mut out = Vec::new();
@@ -399,6 +399,11 @@ fn copy_data_files(case: &Case, base: &Path) -> std::io::Result<Vec<PathBuf>> {
         .collect();
     if let Some(name) = case.parameters.file("DtFixedFile") {
         files.push((name.to_string(), case.dir().join(name)));
+    }
+    for input in &case.special.accinputs {
+        if let crate::case::sections::AccData::File(f) = &input.data {
+            files.push((f.name.clone(), f.path.clone()));
+        }
     }
     for (name, path) in &files {
         let name = Path::new(name);
