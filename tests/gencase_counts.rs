@@ -135,6 +135,8 @@ struct Reference {
     want: Vec<(BlockKind, u32, u32)>,
     /// GenCase's `FileShapes> <file> shapes:N points:M` lines (files it saved).
     want_shapes: Vec<(String, usize, usize)>,
+    /// The shapes and points of GenCase's `<Case>_MkCells.vtk`, when its log lists one.
+    want_cells: Option<(usize, usize)>,
     /// Our blocks, and shape files (name, shapes, points), or the error.
     got: Result<Ours, GenError>,
     /// When `got` failed and the corpus holds the case's `_Def.xml` (whose mesh files the
@@ -146,6 +148,8 @@ struct Reference {
 struct Ours {
     blocks: Vec<(BlockKind, u32, u32)>,
     shapes: Vec<(String, usize, usize)>,
+    /// The rectangles of our `<Case>_MkCells.vtk`, or why it is not written.
+    cells: Result<usize, String>,
 }
 
 /// Every reference case of GenCase v5.0 with a processed `<Case>.xml`, generated once for the
@@ -186,6 +190,7 @@ fn references() -> Option<&'static [Reference]> {
                 name,
                 want: want.iter().map(|b| (b.kind, b.mk, b.count)).collect(),
                 want_shapes: log.lines().filter_map(file_shapes_line).collect(),
+                want_cells: log.lines().find_map(mk_cells_line),
                 got,
                 from_def,
             });
@@ -209,7 +214,26 @@ fn ours(c: &case::Case) -> Result<Ours, GenError> {
                 (format!("{}.vtk", f.name), shapes, points)
             })
             .collect(),
+        cells: g
+            .cells_files
+            .iter()
+            .find(|f| f.name == "MkCells")
+            .expect("the final MkCells file")
+            .rects
+            .as_ref()
+            .map(Vec::len)
+            .map_err(Clone::clone),
     })
+}
+
+/// `(shapes, points)` of GenCase's `…_MkCells.vtk  (time:…, shapes:N, points:M)` log line.
+fn mk_cells_line(line: &str) -> Option<(usize, usize)> {
+    let rest = &line[line.find("_MkCells.vtk  (")?..];
+    let number = |key: &str| -> Option<usize> {
+        let at = rest.find(key)? + key.len();
+        rest[at..].split([',', ')']).next()?.trim().parse().ok()
+    };
+    Some((number("shapes:")?, number("points:")?))
 }
 
 /// `(file, shapes, points)` of a `FileShapes> hdp_Actual.vtk  shapes:6  points:8 …` line of a
@@ -324,6 +348,52 @@ fn shape_files_match_gencase_logs() {
     println!("compared {compared} shape files");
     assert!(compared >= 60, "only {compared} shape files compared");
     assert!(failures.is_empty(), "shape files: {failures:#?}");
+}
+
+/// 2D cases whose `MkCells` rectangles differ from GenCase's, and why:
+/// - CasePelamis: its mesh segments are 3 nodes short each (`gencase_mesh_reference.rs`), and
+///   each missing node splits a row run: 192 rectangles against 196;
+/// - CaseFlowFrCylinder_Re200: the final `MkCells` shows the nodes painted next to free
+///   particles before they are cleared. Painting the nodes within 0.75 dp of its free disc (the
+///   clearance rule that gives GenCase's particle counts) gives 89 rectangles against 85;
+///   0.71 dp gives 85 but CaseWaveTank 58 against 59, which 0.75 dp matches, so GenCase's
+///   painting rule is not a distance and is not known.
+const KNOWN_CELLS_DIFFERENCES: &[&str] = &["CasePelamis", "CaseFlowFrCylinder_Re200"];
+
+/// Every 2D reference case whose log lists a `<Case>_MkCells.vtk` gets our file with GenCase's
+/// number of rectangles (four points each), but for [`KNOWN_CELLS_DIFFERENCES`]; 3D cases get
+/// none, with the reason.
+#[test]
+fn mk_cells_files_match_gencase_logs() {
+    let Some(all) = references() else {
+        return;
+    };
+    let (mut compared, mut failures) = (0, Vec::new());
+    for r in all {
+        let (Some(g), Some((shapes, points))) =
+            (r.got.as_ref().ok().or(r.from_def.as_ref()), r.want_cells)
+        else {
+            continue;
+        };
+        assert_eq!(
+            points,
+            4 * shapes,
+            "{}: GenCase's rectangles have four points",
+            r.name
+        );
+        match &g.cells {
+            Ok(n) => {
+                compared += 1;
+                if *n != shapes && !KNOWN_CELLS_DIFFERENCES.contains(&r.name.as_str()) {
+                    failures.push(format!("{}: {n} rectangles, GenCase {shapes}", r.name));
+                }
+            }
+            Err(why) => assert!(why.contains("2D"), "{}: {why}", r.name),
+        }
+    }
+    println!("compared {compared} MkCells files");
+    assert!(compared >= 50, "only {compared} MkCells files compared");
+    assert!(failures.is_empty(), "MkCells files: {failures:#?}");
 }
 
 fn short(e: &GenError) -> String {

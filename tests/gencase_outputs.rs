@@ -332,6 +332,90 @@ fn shape_polygons(path: &Path) -> Vec<(u32, Vec<[f64; 3]>)> {
     polygons
 }
 
+/// The rectangles of a GenCase v5 `MkCells` file (BINARY: `float` points, four per polygon,
+/// `SCALARS Mk unsigned_short`, `FIELD` array `Type unsigned_char`), each as (Mk, type,
+/// [x min, x max, z min, z max], y).
+fn mk_cells(path: &Path) -> Vec<(u16, u8, [f32; 4], f32)> {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let after = |key: &str| -> (usize, Vec<usize>) {
+        let at = b
+            .windows(key.len())
+            .position(|w| w == key.as_bytes())
+            .unwrap_or_else(|| panic!("{}: no {key}", path.display()));
+        let end = at + b[at..].iter().position(|&c| c == b'\n').unwrap();
+        let nums = String::from_utf8_lossy(&b[at..end])
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        (end + 1, nums)
+    };
+    let f32_at = |i: usize| f32::from_be_bytes(b[i..i + 4].try_into().unwrap());
+    let (points, n) = after("POINTS ");
+    let (polygons, m) = after("POLYGONS ");
+    assert_eq!(m[1], 5 * m[0], "four corners per rectangle");
+    assert_eq!(n[0], 4 * m[0], "four points per rectangle");
+    after("SCALARS Mk unsigned_short");
+    let (mks, _) = after("LOOKUP_TABLE default");
+    let (types, _) = after("Type 1 ");
+    (0..m[0])
+        .map(|k| {
+            let corner = |c: usize| {
+                let i = u32::from_be_bytes(
+                    b[polygons + 20 * k + 4 * (c + 1)..][..4]
+                        .try_into()
+                        .unwrap(),
+                );
+                let p = points + 12 * i as usize;
+                [f32_at(p), f32_at(p + 4), f32_at(p + 8)]
+            };
+            let c: Vec<[f32; 3]> = (0..4).map(corner).collect();
+            let bounds = [
+                c.iter().map(|p| p[0]).fold(f32::MAX, f32::min),
+                c.iter().map(|p| p[0]).fold(f32::MIN, f32::max),
+                c.iter().map(|p| p[2]).fold(f32::MAX, f32::min),
+                c.iter().map(|p| p[2]).fold(f32::MIN, f32::max),
+            ];
+            let mk = u16::from_be_bytes(b[mks + 2 * k..][..2].try_into().unwrap());
+            (mk, b[types + k], bounds, c[0][1])
+        })
+        .collect()
+}
+
+/// CaseBowling's `MkCells.vtk` (GenCase v5's default `-save:vtkcells`, in the corpus' official
+/// output tree): our file holds the same 200 rectangles in the same order, each with the same
+/// Mk, type code and corners within 1e-6 m (GenCase writes `float`s).
+#[test]
+fn mk_cells_file_matches_gencase_rectangle_for_rectangle() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let corpus = shared.join("compat-corpus/dualsphysics/CaseBowling");
+    let dir = temp_dir("mkcells");
+    let run = Command::new(env!("CARGO_BIN_EXE_deltasph"))
+        .arg("gencase")
+        .arg(corpus.join("CaseBowling_Def.xml"))
+        .arg(dir.join("CaseBowling"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stdout)
+    );
+    let ours = mk_cells(&dir.join("CaseBowling_MkCells.vtk"));
+    let theirs = mk_cells(&corpus.join("CaseBowling_out/CaseBowling_MkCells.vtk"));
+    assert_eq!(ours.len(), theirs.len());
+    for (k, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+        let near = (0..4).all(|i| (a.2[i] - b.2[i]).abs() <= 1e-6) && (a.3 - b.3).abs() <= 1e-6;
+        assert!(
+            a.0 == b.0 && a.1 == b.1 && near,
+            "rectangle {k}: ours {a:?}, GenCase {b:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// CaseBowling's `_Dp.vtk` (`setshapemode dp | bound`, the one GenCase shape file in the
 /// corpus' official output tree): our file from the corpus `_Def.xml` holds the same 494
 /// polygons with the same Mk, corner for corner within 1e-6 m (GenCase writes `float`s; dp is

@@ -145,6 +145,32 @@ fn every_stage_of_redraw_complex_matches_gencase_cellsout_files() {
     assert_eq!(compared, 15);
 }
 
+/// Our `cellsout` files of RedrawComplex hold GenCase's rectangles: as many per stage as its
+/// `RedrawComplex_<file>_MkCells.vtk` (GenCase4 merges runs of cells as GenCase v5 does).
+#[test]
+fn cellsout_files_hold_gencase_rectangle_counts() {
+    let Some(c) = load("RedrawComplex") else {
+        return;
+    };
+    let dir = common::shared_dir()
+        .unwrap()
+        .join("compat-corpus/dualsphysics/RedrawComplex");
+    let mut lat = Lattice::new(&c.definition, 1 << 30).unwrap();
+    let out = draw::run(&mut lat, &c.program).unwrap();
+    let stages: Vec<_> = out
+        .cells_files
+        .iter()
+        .filter(|f| f.name != "MkCells")
+        .collect();
+    assert_eq!(stages.len(), 15, "the case's cellsout stages");
+    for f in stages {
+        let bytes = std::fs::read(dir.join(format!("RedrawComplex_{}.vtk", f.name))).unwrap();
+        let (_, n) = Vtk(&bytes).section("POLYGONS ");
+        let ours = f.rects.as_ref().expect("a 2D case's cells").len();
+        assert_eq!(ours, n[0], "{}: rectangles", f.name);
+    }
+}
+
 /// The last command, `redrawnearbox`, repaints (as void) only boundary nodes of mk 0 next to
 /// void nodes, all inside its box.
 #[test]

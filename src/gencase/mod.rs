@@ -24,6 +24,7 @@
 pub mod bcc;
 pub mod draw;
 pub mod lattice;
+pub mod mkcells;
 pub mod normals;
 pub mod output;
 pub mod packing;
@@ -123,6 +124,8 @@ pub struct Generated {
     pub shape_files: Vec<draw::surface::ShapeFile>,
     /// The debug files `drawbathymetry` asked for (written by [`output::write_outputs`]).
     pub debug_files: Vec<draw::bathymetry::DebugFile>,
+    /// The `MkCells` files: `cellsout`'s, in order, then the final lattice's (`-save:vtkcells`).
+    pub cells_files: Vec<mkcells::CellsFile>,
 }
 
 /// Runs GenCase on `case`.
@@ -304,6 +307,7 @@ pub fn generate(case: &Case, opts: &GenOptions) -> Result<Generated, GenError> {
         diags,
         shape_files: run.shape_files,
         debug_files: run.debug_files,
+        cells_files: run.cells_files,
     })
 }
 

@@ -32,16 +32,19 @@ pub struct SaveFlags {
     pub vtk_bound: bool,
     /// `<Case>_Fluid.vtk`.
     pub vtk_fluid: bool,
+    /// `<Case>_MkCells.vtk` (2D cases).
+    pub vtk_cells: bool,
 }
 
 impl Default for SaveFlags {
-    /// GenCase's default, `bi,vtkcells,vtkfreept` (the cell and free-point VTKs are not written).
+    /// GenCase's default, `bi,vtkcells,vtkfreept` (the free-point VTK is not written).
     fn default() -> Self {
         Self {
             bi: true,
             vtk_all: false,
             vtk_bound: false,
             vtk_fluid: false,
+            vtk_cells: true,
         }
     }
 }
@@ -65,13 +68,15 @@ impl SaveFlags {
                         vtk_all: on,
                         vtk_bound: on,
                         vtk_fluid: on,
+                        vtk_cells: on,
                     }
                 }
                 "bi" | "binx" => f.bi = on,
                 "vtkall" => f.vtk_all = on,
                 "vtkbound" => f.vtk_bound = on,
                 "vtkfluid" => f.vtk_fluid = on,
-                "vtkcells" | "vtkfreept" => {
+                "vtkcells" => f.vtk_cells = on,
+                "vtkfreept" => {
                     if on {
                         notes.push(format!("-save:{key}: this file is not written by deltasph"));
                     }
@@ -324,6 +329,36 @@ pub fn write_outputs(
             files.push(path);
         }
     }
+    let mut notes = notes.to_vec();
+    for f in &g.cells_files {
+        if f.name == "MkCells" && !save.vtk_cells {
+            continue;
+        }
+        match &f.rects {
+            Ok(rects) => {
+                let path = super::shapeout::shape_path(base, &f.name);
+                let origin = [
+                    case.definition.pointmin[0],
+                    if case.is_2d() {
+                        case.definition.data2dposy
+                    } else {
+                        case.definition.pointmin[1]
+                    },
+                    case.definition.pointmin[2],
+                ];
+                let bytes = super::mkcells::vtk_bytes(origin, dp, rects, &|t, mk| {
+                    cell_code(case, g, t, mk)
+                });
+                write_atomic(&path, &bytes)?;
+                files.push(path);
+            }
+            Err(why) if f.name == "MkCells" => notes.push(format!(
+                "-save:vtkcells: {}.vtk is not written: {why}",
+                f.name
+            )),
+            Err(_) => {}
+        }
+    }
     for f in &g.debug_files {
         let path = super::shapeout::shape_path(base, &f.name);
         write_atomic(&path, &f.bytes)?;
@@ -371,7 +406,7 @@ pub fn write_outputs(
     }
     files.extend(copy_data_files(case, base)?);
     let mut log = log_text(case, g, &constants, elapsed, &files);
-    for n in notes {
+    for n in &notes {
         log.push_str(n);
         log.push('\n');
     }
@@ -435,6 +470,33 @@ fn copy_data_files(case: &Case, base: &Path) -> std::io::Result<Vec<PathBuf>> {
 
 /// The `<vtkout><vtkfile>` entry of a shape file: its name and the boundary mks it holds
 /// (GenCase lists the mkbound values and their global Mk).
+/// The global Mk and DualSPHysics type code of the nodes of type `t` and local mk `mk`: their
+/// block's, or for a mk no block holds (a `cellsout` of nodes drawn over later) fixed boundary
+/// or fluid.
+fn cell_code(case: &Case, g: &Generated, t: NodeType, mk: u16) -> (u16, u8) {
+    let fluid = t == NodeType::Fluid;
+    let block = g
+        .blocks
+        .iter()
+        .find(|b| (b.kind == BlockKind::Fluid) == fluid && b.mk_local == u32::from(mk));
+    let (global, kind) = match block {
+        Some(b) => (b.mk, b.kind),
+        None if fluid => (case.mkconfig.fluid_mk(mk.into()), BlockKind::Fluid),
+        None => (case.mkconfig.bound_mk(mk.into()), BlockKind::Fixed),
+    };
+    (u16::try_from(global).unwrap_or(u16::MAX), type_code(kind))
+}
+
+/// DualSPHysics' `Type` code of a block kind: 0 fixed, 1 moving, 2 floating, 3 fluid.
+fn type_code(k: BlockKind) -> u8 {
+    match k {
+        BlockKind::Fixed => 0,
+        BlockKind::Moving => 1,
+        BlockKind::Floating => 2,
+        BlockKind::Fluid => 3,
+    }
+}
+
 fn vtk_entry(case: &Case, path: &Path, surfaces: &[Surface]) -> VtkFile {
     let mut mkbound: Vec<u32> = surfaces
         .iter()
@@ -542,12 +604,6 @@ fn point_cloud(g: &Generated, rhop: &[f32], fluid: Option<bool>) -> PointCloud {
     let sel: Vec<usize> = (0..g.particles.len())
         .filter(|&i| keep(g.particles[i].kind))
         .collect();
-    let type_code = |k: BlockKind| match k {
-        BlockKind::Fixed => 0u8,
-        BlockKind::Moving => 1,
-        BlockKind::Floating => 2,
-        BlockKind::Fluid => 3,
-    };
     PointCloud {
         points: sel
             .iter()
@@ -746,9 +802,10 @@ mod tests {
         let (f, notes) = SaveFlags::parse("all").unwrap();
         assert!(f.bi && f.vtk_all && f.vtk_bound && f.vtk_fluid);
         assert!(notes.is_empty());
-        let (f, notes) = SaveFlags::parse("-all,+vtkfluid,vtkcells").unwrap();
-        assert!(!f.bi && f.vtk_fluid && !f.vtk_all);
+        let (f, notes) = SaveFlags::parse("-all,+vtkfluid,vtkcells,vtkfreept").unwrap();
+        assert!(!f.bi && f.vtk_fluid && !f.vtk_all && f.vtk_cells);
         assert_eq!(notes.len(), 1);
+        assert!(SaveFlags::default().vtk_cells);
         assert!(SaveFlags::parse("vtkeverything")
             .unwrap_err()
             .contains("vtkeverything"));

@@ -241,6 +241,9 @@ pub struct RunOutput {
     pub free: Vec<free::FreeParticle>,
     /// The debug files `drawbathymetry` asked for ([`bathymetry`]), in order.
     pub debug_files: Vec<bathymetry::DebugFile>,
+    /// The `MkCells` files `cellsout` asked for, in order, then the final lattice's (named
+    /// `MkCells`, for `-save:vtkcells`).
+    pub cells_files: Vec<crate::gencase::mkcells::CellsFile>,
 }
 
 /// Runs `program` on `lat`.
@@ -255,6 +258,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
     let mut saved_sides: Vec<polygons::Sides> = Vec::new();
     let mut free_particles = free::FreeParticles::new(lat.dp);
     let mut debug_files = Vec::new();
+    let mut cells_files = Vec::new();
     let mut bathymetries = 0;
     for at in program {
         if layers_of(&at.command).iter().any(|l| l.star)
@@ -408,11 +412,27 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             }
             C::DpCtesReset => st.sides = polygons::Sides::default(),
             // No effect on the particles: shapes, normals, output files and messages.
-            C::ClipReset
-            | C::CellsOut { .. }
-            | C::PointsMkOut { .. }
-            | C::DebugOut
-            | C::Printf(_) => {}
+            C::CellsOut { file, mk } => {
+                let keep = |t: NodeType, m: u16| match (mk.mkfluid, mk.mkbound) {
+                    (None, None) => true,
+                    (f, b) => match t {
+                        NodeType::Fluid => f == Some(u32::from(m)),
+                        NodeType::Bound => b == Some(u32::from(m)),
+                        NodeType::Void => false,
+                    },
+                };
+                let f =
+                    crate::gencase::mkcells::CellsFile::of(format!("{file}_MkCells"), lat, &keep);
+                if let Err(why) = &f.rects {
+                    notices.push(Notice {
+                        pos: at.pos,
+                        path: at.path.clone(),
+                        message: format!("cellsout: {}.vtk is not written: {why}", f.name),
+                    });
+                }
+                cells_files.push(f);
+            }
+            C::ClipReset | C::PointsMkOut { .. } | C::DebugOut | C::Printf(_) => {}
             C::DrawBox { fill, geom, layers } => {
                 if st.drawshapes {
                     let s = box_surfaces(&st, lat.dp, *fill, geom, layers);
@@ -664,12 +684,20 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             });
         }
     }
+    // GenCase's final `MkCells` shows the nodes painted next to free particles (CaseWaveTank,
+    // CaseFloatingWaves, CaseFlowFrCylinder_Re200): taken before they are cleared.
+    cells_files.push(crate::gencase::mkcells::CellsFile::of(
+        "MkCells".into(),
+        lat,
+        &|_, _| true,
+    ));
     free::clear_nodes(lat, free_particles.as_slice());
     Ok(RunOutput {
         notices,
         shape_files,
         free: free_particles.into_vec(),
         debug_files,
+        cells_files,
     })
 }
 
