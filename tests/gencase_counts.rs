@@ -148,8 +148,8 @@ struct Reference {
 struct Ours {
     blocks: Vec<(BlockKind, u32, u32)>,
     shapes: Vec<(String, usize, usize)>,
-    /// The rectangles of our `<Case>_MkCells.vtk`, or why it is not written.
-    cells: Result<usize, String>,
+    /// The rectangles of our `<Case>_MkCells.vtk`.
+    cells: usize,
 }
 
 /// Every reference case of GenCase v5.0 with a processed `<Case>.xml`, generated once for the
@@ -220,9 +220,7 @@ fn ours(c: &case::Case) -> Result<Ours, GenError> {
             .find(|f| f.name == "MkCells")
             .expect("the final MkCells file")
             .rects
-            .as_ref()
-            .map(Vec::len)
-            .map_err(Clone::clone),
+            .len(),
     })
 }
 
@@ -350,7 +348,7 @@ fn shape_files_match_gencase_logs() {
     assert!(failures.is_empty(), "shape files: {failures:#?}");
 }
 
-/// 2D cases whose `MkCells` rectangles differ from GenCase's, and why:
+/// Cases whose `MkCells` rectangles differ from GenCase's, and why:
 /// - CasePelamis: its mesh segments are 3 nodes short each (`gencase_mesh_reference.rs`), and
 ///   each missing node splits a row run: 192 rectangles against 196;
 /// - CaseFlowFrCylinder_Re200: the final `MkCells` shows the nodes painted next to free
@@ -358,11 +356,26 @@ fn shape_files_match_gencase_logs() {
 ///   clearance rule that gives GenCase's particle counts) gives 89 rectangles against 85;
 ///   0.71 dp gives 85 but CaseWaveTank 58 against 59, which 0.75 dp matches, so GenCase's
 ///   painting rule is not a distance and is not known.
-const KNOWN_CELLS_DIFFERENCES: &[&str] = &["CasePelamis", "CaseFlowFrCylinder_Re200"];
+/// - CasePump, CaseWaveRunup, CaseZipLine: their mesh mks differ by a few nodes
+///   (`gencase_mesh_reference.rs`), each of which breaks faces: −2.5%, −2.4%, −2.3%;
+/// - CaseWavesFrCylinder: its free tank is 2 particles short ([`KNOWN_MISMATCH`]) and its
+///   nodes painted next to free particles follow the 0.75 dp rule above: 691 against 659;
+/// - CaseAngleInlet3D: one solid box, yet GenCase's 23566 nodes (ours too) are not the box's
+///   full node range (101 × 121 × 4 = 48884), so the region is ragged and its faces split
+///   where GenCase's merge of them, not known, gives 18 against our 32.
+const KNOWN_CELLS_DIFFERENCES: &[&str] = &[
+    "CasePelamis",
+    "CaseFlowFrCylinder_Re200",
+    "CasePump",
+    "CaseWaveRunup",
+    "CaseZipLine",
+    "CaseWavesFrCylinder",
+    "CaseAngleInlet3D",
+];
 
-/// Every 2D reference case whose log lists a `<Case>_MkCells.vtk` gets our file with GenCase's
-/// number of rectangles (four points each), but for [`KNOWN_CELLS_DIFFERENCES`]; 3D cases get
-/// none, with the reason.
+/// Every reference case whose log lists a `<Case>_MkCells.vtk` gets our file with GenCase's
+/// number of rectangles (four points each: cells in 2D, cell faces in 3D), but for
+/// [`KNOWN_CELLS_DIFFERENCES`].
 #[test]
 fn mk_cells_files_match_gencase_logs() {
     let Some(all) = references() else {
@@ -381,18 +394,16 @@ fn mk_cells_files_match_gencase_logs() {
             "{}: GenCase's rectangles have four points",
             r.name
         );
-        match &g.cells {
-            Ok(n) => {
-                compared += 1;
-                if *n != shapes && !KNOWN_CELLS_DIFFERENCES.contains(&r.name.as_str()) {
-                    failures.push(format!("{}: {n} rectangles, GenCase {shapes}", r.name));
-                }
-            }
-            Err(why) => assert!(why.contains("2D"), "{}: {why}", r.name),
+        compared += 1;
+        if g.cells != shapes && !KNOWN_CELLS_DIFFERENCES.contains(&r.name.as_str()) {
+            failures.push(format!(
+                "{}: {} rectangles, GenCase {shapes}",
+                r.name, g.cells
+            ));
         }
     }
     println!("compared {compared} MkCells files");
-    assert!(compared >= 50, "only {compared} MkCells files compared");
+    assert!(compared >= 110, "only {compared} MkCells files compared");
     assert!(failures.is_empty(), "MkCells files: {failures:#?}");
 }
 

@@ -166,7 +166,7 @@ fn cellsout_files_hold_gencase_rectangle_counts() {
     for f in stages {
         let bytes = std::fs::read(dir.join(format!("RedrawComplex_{}.vtk", f.name))).unwrap();
         let (_, n) = Vtk(&bytes).section("POLYGONS ");
-        let ours = f.rects.as_ref().expect("a 2D case's cells").len();
+        let ours = f.rects.len();
         assert_eq!(ours, n[0], "{}: rectangles", f.name);
     }
 }

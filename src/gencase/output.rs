@@ -32,7 +32,7 @@ pub struct SaveFlags {
     pub vtk_bound: bool,
     /// `<Case>_Fluid.vtk`.
     pub vtk_fluid: bool,
-    /// `<Case>_MkCells.vtk` (2D cases).
+    /// `<Case>_MkCells.vtk`.
     pub vtk_cells: bool,
 }
 
@@ -329,35 +329,26 @@ pub fn write_outputs(
             files.push(path);
         }
     }
-    let mut notes = notes.to_vec();
+    let origin = [
+        case.definition.pointmin[0],
+        if case.is_2d() {
+            case.definition.data2dposy
+        } else {
+            case.definition.pointmin[1]
+        },
+        case.definition.pointmin[2],
+    ];
     for f in &g.cells_files {
         if f.name == "MkCells" && !save.vtk_cells {
             continue;
         }
-        match &f.rects {
-            Ok(rects) => {
-                let path = super::shapeout::shape_path(base, &f.name);
-                let origin = [
-                    case.definition.pointmin[0],
-                    if case.is_2d() {
-                        case.definition.data2dposy
-                    } else {
-                        case.definition.pointmin[1]
-                    },
-                    case.definition.pointmin[2],
-                ];
-                let bytes = super::mkcells::vtk_bytes(origin, dp, rects, &|t, mk| {
-                    cell_code(case, g, t, mk)
-                });
-                write_atomic(&path, &bytes)?;
-                files.push(path);
-            }
-            Err(why) if f.name == "MkCells" => notes.push(format!(
-                "-save:vtkcells: {}.vtk is not written: {why}",
-                f.name
-            )),
-            Err(_) => {}
-        }
+        let path = super::shapeout::shape_path(base, &f.name);
+        let code = |t, mk| cell_code(case, g, t, mk);
+        write_atomic(
+            &path,
+            &super::mkcells::vtk_bytes(origin, dp, &f.rects, &code),
+        )?;
+        files.push(path);
     }
     for f in &g.debug_files {
         let path = super::shapeout::shape_path(base, &f.name);
@@ -406,7 +397,7 @@ pub fn write_outputs(
     }
     files.extend(copy_data_files(case, base)?);
     let mut log = log_text(case, g, &constants, elapsed, &files);
-    for n in &notes {
+    for n in notes {
         log.push_str(n);
         log.push('\n');
     }

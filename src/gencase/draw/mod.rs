@@ -421,16 +421,8 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
                         NodeType::Void => false,
                     },
                 };
-                let f =
-                    crate::gencase::mkcells::CellsFile::of(format!("{file}_MkCells"), lat, &keep);
-                if let Err(why) = &f.rects {
-                    notices.push(Notice {
-                        pos: at.pos,
-                        path: at.path.clone(),
-                        message: format!("cellsout: {}.vtk is not written: {why}", f.name),
-                    });
-                }
-                cells_files.push(f);
+                let name = format!("{file}_MkCells");
+                cells_files.push(crate::gencase::mkcells::CellsFile::of(name, lat, &keep));
             }
             C::ClipReset | C::PointsMkOut { .. } | C::DebugOut | C::Printf(_) => {}
             C::DrawBox { fill, geom, layers } => {
