@@ -381,6 +381,22 @@ fn mk_cells(path: &Path) -> Vec<(u16, u8, [f32; 4], f32)> {
         .collect()
 }
 
+/// Runs `deltasph gencase` on the corpus CaseBowling into a fresh folder tagged `tag`: returns
+/// the corpus folder, ours, and the command's output (it must succeed).
+fn gencase_bowling(shared: &Path, tag: &str) -> (PathBuf, PathBuf, String) {
+    let corpus = shared.join("compat-corpus/dualsphysics/CaseBowling");
+    let dir = temp_dir(tag);
+    let run = Command::new(env!("CARGO_BIN_EXE_deltasph"))
+        .arg("gencase")
+        .arg(corpus.join("CaseBowling_Def.xml"))
+        .arg(dir.join("CaseBowling"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout).into_owned();
+    assert_eq!(run.status.code(), Some(0), "{text}");
+    (corpus, dir, text)
+}
+
 /// CaseBowling's `MkCells.vtk` (GenCase v5's default `-save:vtkcells`, in the corpus' official
 /// output tree): our file holds the same 200 rectangles in the same order, each with the same
 /// Mk, type code and corners within 1e-6 m (GenCase writes `float`s).
@@ -389,20 +405,7 @@ fn mk_cells_file_matches_gencase_rectangle_for_rectangle() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let corpus = shared.join("compat-corpus/dualsphysics/CaseBowling");
-    let dir = temp_dir("mkcells");
-    let run = Command::new(env!("CARGO_BIN_EXE_deltasph"))
-        .arg("gencase")
-        .arg(corpus.join("CaseBowling_Def.xml"))
-        .arg(dir.join("CaseBowling"))
-        .output()
-        .unwrap();
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&run.stdout)
-    );
+    let (corpus, dir, _) = gencase_bowling(&shared, "mkcells");
     let ours = mk_cells(&dir.join("CaseBowling_MkCells.vtk"));
     let theirs = mk_cells(&corpus.join("CaseBowling_out/CaseBowling_MkCells.vtk"));
     assert_eq!(ours.len(), theirs.len());
@@ -427,17 +430,7 @@ fn dp_shape_file_matches_gencase_corner_for_corner() {
     let Some(shared) = common::shared_dir() else {
         return;
     };
-    let corpus = shared.join("compat-corpus/dualsphysics/CaseBowling");
-    let dir = temp_dir("dpshape");
-    let base = dir.join("CaseBowling");
-    let run = Command::new(env!("CARGO_BIN_EXE_deltasph"))
-        .arg("gencase")
-        .arg(corpus.join("CaseBowling_Def.xml"))
-        .arg(&base)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&run.stdout);
-    assert_eq!(run.status.code(), Some(0), "{text}");
+    let (corpus, dir, text) = gencase_bowling(&shared, "dpshape");
     assert!(!text.contains("_Dp.vtk is not written"), "{text}");
     let ours = shape_polygons(&dir.join("CaseBowling__Dp.vtk"));
     let theirs = shape_polygons(&corpus.join("CaseBowling_out/CaseBowling__Dp.vtk"));
