@@ -413,14 +413,7 @@ pub fn run(lat: &mut Lattice, program: &[CommandAt]) -> Result<RunOutput, GenErr
             C::DpCtesReset => st.sides = polygons::Sides::default(),
             // No effect on the particles: shapes, normals, output files and messages.
             C::CellsOut { file, mk } => {
-                let keep = |t: NodeType, m: u16| match (mk.mkfluid, mk.mkbound) {
-                    (None, None) => true,
-                    (f, b) => match t {
-                        NodeType::Fluid => f == Some(u32::from(m)),
-                        NodeType::Bound => b == Some(u32::from(m)),
-                        NodeType::Void => false,
-                    },
-                };
+                let keep = |t: NodeType, m: u16| redraw::selects(mk, t, m);
                 let name = format!("{file}_MkCells");
                 cells_files.push(crate::gencase::mkcells::CellsFile::of(name, lat, &keep));
             }

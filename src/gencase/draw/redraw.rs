@@ -41,17 +41,22 @@ use super::fill::Region;
 use super::Painter;
 use crate::case::commands::{Faces, MkOverride, NodeType, RedrawNear};
 
-/// Runs `redraw` (`region` = `None`) or `redrawbox` with the painter's paint: every node `sel`
-/// selects in the region is repainted.
-pub(super) fn redraw(p: &mut Painter<'_>, sel: &MkOverride, region: Option<&Region>) {
-    let picked = |t: NodeType, mk: u16| match (t, sel.mkfluid, sel.mkbound) {
+/// Whether `sel` (the `mkfluid`/`mkbound` of `redraw` or `cellsout`) selects a node of type
+/// `t` and mk `mk`: every node without them, else the fluid or boundary nodes of that mk.
+pub(super) fn selects(sel: &MkOverride, t: NodeType, mk: u16) -> bool {
+    match (t, sel.mkfluid, sel.mkbound) {
         (_, None, None) => true,
         (NodeType::Void, ..) => false,
         (NodeType::Fluid, f, _) => f == Some(u32::from(mk)),
         (NodeType::Bound, _, b) => b == Some(u32::from(mk)),
-    };
+    }
+}
+
+/// Runs `redraw` (`region` = `None`) or `redrawbox` with the painter's paint: every node `sel`
+/// selects in the region is repainted.
+pub(super) fn redraw(p: &mut Painter<'_>, sel: &MkOverride, region: Option<&Region>) {
     for idx in 0..p.lat.len() {
-        if picked(p.lat.node_type(idx), p.lat.mk(idx))
+        if selects(sel, p.lat.node_type(idx), p.lat.mk(idx))
             && region.is_none_or(|r| r.contains(p.lat, p.lat.node(idx)))
         {
             p.paint_index(idx);
