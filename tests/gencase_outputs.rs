@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
+use deltasph::case::xml::{Document, Element};
 use deltasph::case::{self, LoadOptions};
 use deltasph::gencase::output::{write_outputs, SaveFlags};
 use deltasph::gencase::{generate, GenOptions};
@@ -473,4 +474,66 @@ fn dp_shape_file_matches_gencase_corner_for_corner() {
         .collect();
     assert!(radii.iter().all(|r| (r - 0.256).abs() < 1e-6), "{radii:?}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The processed `CaseBowling.xml` that `deltasph gencase` writes from the corpus definition
+/// carries GenCase's material data (DualSPHysics' DEM reads it there): each block's `property`
+/// (the tank's link `steel + userdef01`, the floating balls' and pins' own) and the
+/// `<particles><properties>` section — links by global mk and the three definitions used, with
+/// the property file's values — element for element as in GenCase's reference file; and the
+/// property file is copied beside it, as GenCase copies it.
+#[test]
+fn processed_file_carries_gencase_properties() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    let (_, dir, _) = gencase_bowling(&shared, "properties");
+    let particles = |path: &Path| {
+        let doc = Document::parse(path, &std::fs::read(path).unwrap()).unwrap();
+        let p = doc
+            .root
+            .child("execution")
+            .unwrap()
+            .child("particles")
+            .unwrap();
+        let blocks: Vec<Option<String>> = p
+            .children
+            .iter()
+            .filter(|b| b.has_attr("begin"))
+            .map(|b| b.attr("property").map(|a| a.value.clone()))
+            .collect();
+        (
+            blocks,
+            flatten(p.child("properties").expect("a <properties> section")),
+        )
+    };
+    let ours = particles(&dir.join("CaseBowling.xml"));
+    let theirs =
+        particles(&shared.join("compat-corpus/reference-gencase-v5.0/CaseBowling/CaseBowling.xml"));
+    assert_eq!(ours.0.len(), 72, "blocks");
+    assert_eq!(ours.0, theirs.0, "block properties");
+    assert_eq!(ours.1, theirs.1, "<properties>");
+    assert!(dir.join("Floating_Materials.xml").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// One element of a flattened tree: its depth, name and attributes.
+type FlatElement = (usize, String, Vec<(String, String)>);
+
+/// An element and its descendants in document order.
+fn flatten(e: &Element) -> Vec<FlatElement> {
+    fn walk(e: &Element, depth: usize, out: &mut Vec<FlatElement>) {
+        let attrs = e
+            .attrs
+            .iter()
+            .map(|a| (a.name.clone(), a.value.clone()))
+            .collect();
+        out.push((depth, e.name.clone(), attrs));
+        for c in &e.children {
+            walk(c, depth + 1, out);
+        }
+    }
+    let mut out = Vec::new();
+    walk(e, 0, &mut out);
+    out
 }

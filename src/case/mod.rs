@@ -8,6 +8,7 @@ pub mod ctx;
 pub mod definition;
 pub mod domain;
 pub mod expr;
+pub mod mk_properties;
 pub mod motion;
 pub mod packing_def;
 pub mod parameters;

@@ -3,6 +3,7 @@
 //! renumbered to motion indices, and `<vtkout>` — so that DualSPHysics (and our solver) can run it.
 
 use super::constants::Constants;
+use super::mk_properties::MkProperties;
 use super::processed::{BlockKind, ParticleBlock};
 use super::xml::{to_xml, Element};
 
@@ -40,6 +41,8 @@ pub struct ProcessedInfo<'a> {
     pub mkboundfirst: u32,
     /// Global Mk of the first fluid mk (mkfluid 0).
     pub mkfluidfirst: u32,
+    /// The blocks' properties (`blocks` order).
+    pub properties: &'a MkProperties,
 }
 
 /// The processed case file for the definition `root` (as read) and the generation result.
@@ -160,7 +163,7 @@ fn particles(info: &ProcessedInfo) -> Element {
         .with_attr("mkboundfirst", info.mkboundfirst.to_string())
         .with_attr("mkfluidfirst", info.mkfluidfirst.to_string())
         .with_child(summary);
-    for b in info.blocks {
+    for (i, b) in info.blocks.iter().enumerate() {
         let local = if b.kind == BlockKind::Fluid {
             "mkfluid"
         } else {
@@ -171,6 +174,9 @@ fn particles(info: &ProcessedInfo) -> Element {
             .with_attr("mk", b.mk.to_string())
             .with_attr("begin", b.begin.to_string())
             .with_attr("count", b.count.to_string());
+        if let Some(Some(p)) = info.properties.per_block.get(i) {
+            e.set_attr("property", p.as_str());
+        }
         if let Some(r) = b.refmotion {
             e.set_attr("refmotion", r.to_string());
         }
@@ -189,6 +195,37 @@ fn particles(info: &ProcessedInfo) -> Element {
             e.children.push(inertia);
         }
         el.children.push(e);
+    }
+    if !info.properties.links.is_empty() {
+        el.children.push(properties(info.properties));
+    }
+    el
+}
+
+/// `<particles><properties>`: one `<link mk>` per property list, then the definitions used.
+fn properties(p: &MkProperties) -> Element {
+    let mut links = Element::new("links");
+    for (mks, list) in &p.links {
+        links.children.push(
+            Element::new("link")
+                .with_attr("mk", ranges(mks))
+                .with_attr("property", list.as_str()),
+        );
+    }
+    let mut el = Element::new("properties").with_child(links);
+    for d in &p.definitions {
+        let mut prop = Element::new("property").with_attr("name", d.name.as_str());
+        for (k, v) in &d.attrs {
+            prop.set_attr(k, v.as_str());
+        }
+        for v in &d.values {
+            let mut child = Element::new(&v.name);
+            for (k, x) in &v.attrs {
+                child.set_attr(k, x.as_str());
+            }
+            prop.children.push(child);
+        }
+        el.children.push(prop);
     }
     el
 }

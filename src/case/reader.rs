@@ -168,6 +168,9 @@ fn read_case(ctx: &mut Ctx, root: &Element, opts: &LoadOptions) -> Option<Case> 
         .child("properties")
         .map(|e| sections::read_properties(ctx, e))
         .unwrap_or_default();
+    if let Some(f) = casedef.child("floatings") {
+        sections::check_floating_properties(ctx, f, &properties);
+    }
     let motion = casedef
         .child("motion")
         .map(|e| motion::read_motion(ctx, e))

@@ -12,6 +12,7 @@ use super::draw::surface::Surface;
 use super::Generated;
 use crate::case::commands::NodeType;
 use crate::case::constants::{Constants, Origin};
+use crate::case::mk_properties::MkProperties;
 use crate::case::processed::{BlockKind, ParticleBlock};
 use crate::case::processed_writer::{write_processed, ProcessedInfo, VtkFile};
 use crate::case::xml::Element;
@@ -358,6 +359,7 @@ pub fn write_outputs(
     let boundnor = super::normals::boundary_normals(case, g, constants.h, base)
         .map_err(std::io::Error::other)?;
     if save.bi {
+        let properties = MkProperties::resolve(&case.properties, &case.floatings, &blocks);
         let info = ProcessedInfo {
             app: &app,
             date: &date,
@@ -369,6 +371,7 @@ pub fn write_outputs(
             vtkfiles: &vtkfiles,
             mkboundfirst: case.mkconfig.bound_mk(0),
             mkfluidfirst: case.mkconfig.fluid_mk(0),
+            properties: &properties,
         };
         let xml = with_ext(".xml");
         write_atomic(&xml, write_processed(definition_root, &info).as_bytes())?;
@@ -411,9 +414,9 @@ pub fn write_outputs(
     })
 }
 
-/// Copies the data files the case names (motion files, `DtFixedFile`, `<accinput>` tables) into
-/// the output directory, as GenCase does, so that the processed `<Case>.xml` (which keeps the
-/// names as written) runs from there. Absolute names and files already in place are left alone.
+/// Copies the data files the case names (motion files, `DtFixedFile`, `<accinput>` tables,
+/// property files) into the output directory, as GenCase does, so that the processed
+/// `<Case>.xml` (which keeps the names as written) runs from there. Absolute names and files already in place are left alone.
 fn copy_data_files(case: &Case, base: &Path) -> std::io::Result<Vec<PathBuf>> {
     let dir = base.parent().unwrap_or(Path::new("."));
     let mut out = Vec::new();
@@ -430,6 +433,9 @@ fn copy_data_files(case: &Case, base: &Path) -> std::io::Result<Vec<PathBuf>> {
         if let crate::case::sections::AccData::File(f) = &input.data {
             files.push((f.name.clone(), f.path.clone()));
         }
+    }
+    for f in &case.properties.files {
+        files.push((f.file.name.clone(), f.file.path.clone()));
     }
     for (name, path) in &files {
         let name = Path::new(name);

@@ -21,7 +21,8 @@ pub use initialize::{read_initialize, InitKind, InitRule, SpeedProfile};
 pub use initials::{read_initials, Initial, Initials, VelocityProfile};
 pub use normals::{read_normals, NorGeometry, NormalRule, Normals};
 pub use properties::{
-    read_properties, Properties, Property, PropertyFile, PropertyLink, PropertyValue,
+    check_floating_properties, find_property, read_properties, split_names, Properties, Property,
+    PropertyFile, PropertyLink, PropertyValue,
 };
 pub use special::{
     read_special, AccData, AccInput, AccPoint, Gauge, GaugeConfig, GaugeKind, Gauges, SaveDt,

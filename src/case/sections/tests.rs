@@ -279,3 +279,69 @@ fn special_accinputs_gauges_timeout_savedt() {
         "<wavepaddles> stays unread"
     );
 }
+
+/// A property file's definitions join the section's in document order (a name defined again
+/// merges), a link to an undefined name is an error naming it, and so is a floating body's.
+#[test]
+fn property_files_load_in_document_order_and_undefined_names_are_errors() {
+    let dir = std::env::temp_dir().join(format!("deltasph-props-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("mat.xml"),
+        r#"<root><materials><property name="soft wood"><Kfric Value="0.7"/></property>
+        <property name="steel"><Kfric value="0.4" comment="c"/></property></materials></root>"#,
+    )
+    .unwrap();
+    let doc = parse(
+        r#"<properties><property name="air" rhop0="1.2"/>
+        <propertyfile file="mat.xml" path="root.materials"/>
+        <property name="Steel"><Young_Modulus value="2e11"/></property>
+        <links><link mkbound="0" property="steel + softwood"/><link mk="3" property="oak"/></links>
+        </properties>"#,
+    );
+    let mut ctx = Ctx::new(&dir.join("case.xml"));
+    let p = read_properties(&mut ctx, &doc.root);
+    let names: Vec<&str> = p.properties.iter().map(|d| d.name.as_str()).collect();
+    assert_eq!(names, ["air", "softwood", "steel"]);
+    assert_eq!(
+        p.properties[0].attrs,
+        [("rhop0".to_string(), "1.2".to_string())]
+    );
+    assert_eq!(
+        p.properties[1].values[0].attrs,
+        [("value".into(), "0.7".into())]
+    );
+    assert_eq!(p.properties[2].value("Young_Modulus"), Some("2e11"));
+    assert_eq!(p.links[0].properties, ["steel", "softwood"]);
+    let e = errors(&ctx);
+    assert!(e.contains("property 'oak' is not defined"), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+
+    let floatings =
+        parse(r#"<floatings><floating mkbound="1" property="steel+pine"/></floatings>"#);
+    check_floating_properties(&mut ctx, &floatings.root, &p);
+    assert!(errors(&ctx).contains("property 'pine' is not defined"));
+
+    let wrong_path =
+        parse(r#"<properties><propertyfile file="mat.xml" path="materials"/></properties>"#);
+    let mut ctx = Ctx::new(&dir.join("case.xml"));
+    let p = read_properties(&mut ctx, &wrong_path.root);
+    assert!(p.unread_files);
+    assert!(
+        errors(&ctx)
+            .contains("property file 'mat.xml' has no element 'materials' (its root is <root>)"),
+        "{}",
+        errors(&ctx)
+    );
+    std::fs::write(dir.join("bad.xml"), "<materials><property name=").unwrap();
+    let broken =
+        parse(r#"<properties><propertyfile file="bad.xml" path="materials"/></properties>"#);
+    let mut ctx = Ctx::new(&dir.join("case.xml"));
+    read_properties(&mut ctx, &broken.root);
+    assert!(
+        errors(&ctx).contains("property file 'bad.xml'"),
+        "{}",
+        errors(&ctx)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
