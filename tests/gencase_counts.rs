@@ -357,7 +357,7 @@ fn shape_files_match_gencase_logs() {
 ///   0.71 dp gives 85 but CaseWaveTank 58 against 59, which 0.75 dp matches, so GenCase's
 ///   painting rule is not a distance and is not known.
 /// - CasePump, CaseWaveRunup, CaseZipLine: their mesh mks differ by a few nodes
-///   (`gencase_mesh_reference.rs`), each of which breaks faces: −2.5%, −2.4%, −2.3%;
+///   (`gencase_mesh_reference.rs`), each of which breaks faces: +0.4%, −0.6%, −2.2%;
 /// - CaseWavesFrCylinder: its free tank is 2 particles short ([`KNOWN_MISMATCH`]) and its
 ///   nodes painted next to free particles follow the 0.75 dp rule above: 691 against 659;
 /// - CaseAngleInlet3D: one solid box, yet GenCase's 23566 nodes (ours too) are not the box's

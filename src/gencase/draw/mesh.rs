@@ -23,16 +23,31 @@
 //! # The surface rule
 //! Every vertex is first snapped to its nearest lattice node (`⌊g + ½⌋` per axis, `g` the grid
 //! coordinate), as `shapes.rs` does for prisms and beaches; a node is then on the surface
-//! when its Euclidean distance to some snapped triangle is at most 0.6 dp — the 0.6 dp slab
-//! over the triangle of `shapes.rs` plus the 0.6 dp tubes around its edges. Against
-//! GenCase's per-mk counts (`tests/gencase_mesh_reference.rs`) this is exact for CaseML_CIEM,
-//! CaseOWSC3D, CaseImpellersNN's blades and CaseWavemaker2D's ramp, within 3% on
-//! CaseWaveRunup and CasePump, and a few nodes short on CasePelamis and CaseZipLine's small
-//! parts. Tried and dropped (same table): the dp/2 distance to the unsnapped triangles (ours
-//! −4% to −32% on inclined faces), the slab alone, snapped (CaseWaveRunup mkbound 50 −9%) or not
-//! (+58% on CaseML_CIEM's beach), the snapped slab joined with the unsnapped dp/2 rule (+1.4%
-//! on CaseML_CIEM's beach, +5.7% on a CaseZipLine part) and 0.65 dp (+3.8% on
-//! CaseWavemaker2D's ramp).
+//! when its Euclidean distance to some snapped triangle is at most 0.6 dp (the 0.6 dp slab over
+//! the triangle of `shapes.rs`), or to one of the triangle's edges at most 0.67 dp (a wider tube
+//! around the edges than around the faces). Against GenCase's per-mk counts
+//! (`tests/gencase_mesh_reference.rs`) this is exact for CaseML_CIEM, CaseOWSC3D, CaseImpellersNN's
+//! blades and CaseWavemaker2D's ramp, and within 1% on every mk of CaseWaveRunup and CasePump
+//! (within 0.6%); CasePelamis and CaseZipLine's small parts are a few nodes short.
+//!
+//! Evidence for the edge tube: the floating parts of CaseZipLine. The centre and inertia tensor
+//! that GenCase writes for each part are its nodes' first and second moments, integers in grid
+//! units, and for seven of the ten parts they are met exactly by our 0.6 dp nodes plus one to six
+//! further nodes, each found by that search alone. Those nodes lie 0.66–0.78 dp from the snapped
+//! triangles, most of them next to an edge (at its middle, 0.707 dp off a diagonal edge); nodes
+//! at the same distances elsewhere are not drawn, so no distance rule gives GenCase's sets. The
+//! edge tube's radius comes from the counts: every exact case above stays exact from 0.6 dp to
+//! 0.675 dp (CaseWavemaker2D's ramp gains a node at 0.68 dp, CaseOWSC3D at 0.69 dp), while
+//! CaseWaveRunup's mkbound 50 goes from −2.4% (0.6 dp) through −1.0% (0.64 dp) to −0.1% (0.67
+//! dp) and CasePump's two mks from −1.4% and −1.6% to +0.2% and −0.6%.
+//!
+//! Tried and dropped (same table): one 0.6 dp distance for faces and edges (CaseWaveRunup's
+//! mkbound 50 −2.4%), the dp/2 distance to the unsnapped triangles (ours −4% to −32% on
+//! inclined faces), the slab alone, snapped (CaseWaveRunup mkbound 50 −9%) or not (+58% on
+//! CaseML_CIEM's beach), the snapped slab joined with the unsnapped dp/2 rule (+1.4% on
+//! CaseML_CIEM's beach, +5.7% on a CaseZipLine part), 0.65 dp for faces and edges (+3.8% on
+//! CaseWavemaker2D's ramp), and, on CaseZipLine's parts, the nearest nodes of points sampled on
+//! the snapped or unsnapped triangles and a mitred (not rounded) offset of the triangles.
 //!
 //! The surface is watertight on the lattice: snapping maps welded vertices to the same node, so
 //! a closed mesh stays a closed (possibly folded) surface; a 6-connected path of nodes that
@@ -270,6 +285,10 @@ pub(super) fn draw(p: &mut Painter<'_>, mesh: &TriMesh, mode: DrawMode, autofill
 /// `shapes.rs` surface distance (see the module documentation).
 const SURFACE_DP: f64 = 0.6;
 
+/// Largest Euclidean distance, in dp, from a drawn node to an edge of its (snapped) triangle
+/// (see the module documentation).
+const EDGE_DP: f64 = 0.67;
+
 /// Tolerance on the squared distance, in dp², so that nodes exactly [`SURFACE_DP`] from a
 /// snapped triangle (frequent: its vertices are nodes) are drawn despite rounding.
 const DIST_TOL: f64 = 1e-9;
@@ -299,16 +318,18 @@ pub(super) fn box_range(
 }
 
 /// Linear indices of the nodes within [`SURFACE_DP`] (Euclidean, in dp) of a triangle whose
-/// vertices are snapped to their nearest nodes, sorted, each once.
+/// vertices are snapped to their nearest nodes, or within [`EDGE_DP`] of one of its edges,
+/// sorted, each once.
 fn surface_nodes(p: &Painter<'_>, mesh: &TriMesh) -> Vec<usize> {
     let r2 = SURFACE_DP * SURFACE_DP + DIST_TOL;
+    let e2 = EDGE_DP * EDGE_DP + DIST_TOL;
     let mut marked = vec![0u64; p.lat.len().div_ceil(64)];
     for t in &mesh.triangles {
         let tri = mesh.corners(t);
         let g: [[f64; 3]; 3] = std::array::from_fn(|v| {
             std::array::from_fn(|a| (p.lat.grid_coord(a, tri[v][a]) + 0.5).floor())
         });
-        let Some(r) = box_range(p, &g, SURFACE_DP) else {
+        let Some(r) = box_range(p, &g, EDGE_DP) else {
             continue;
         };
         for i in r[0].0..=r[0].1 {
@@ -317,7 +338,7 @@ fn surface_nodes(p: &Painter<'_>, mesh: &TriMesh) -> Vec<usize> {
                     let x = [i as f64, j as f64, k as f64];
                     let c = closest_point_on_triangle(x, &g);
                     let d2: f64 = (0..3).map(|a| (c[a] - x[a]).powi(2)).sum();
-                    if d2 <= r2 {
+                    if d2 <= r2 || (d2 <= e2 && edge_distance2(x, &g) <= e2) {
                         let idx = p.lat.index([i, j, k]);
                         marked[idx / 64] |= 1 << (idx % 64);
                     }
@@ -326,6 +347,26 @@ fn surface_nodes(p: &Painter<'_>, mesh: &TriMesh) -> Vec<usize> {
         }
     }
     bits(&marked)
+}
+
+/// The squared distance from `x` to the nearest edge of the triangle `t`.
+fn edge_distance2(x: [f64; 3], t: &[[f64; 3]; 3]) -> f64 {
+    (0..3)
+        .map(|e| {
+            let (a, b) = (t[e], t[(e + 1) % 3]);
+            let ab: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+            let len2: f64 = ab.iter().map(|v| v * v).sum();
+            let along: f64 = (0..3).map(|k| (x[k] - a[k]) * ab[k]).sum();
+            let s = if len2 > 0.0 {
+                (along / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (0..3)
+                .map(|k| (a[k] + s * ab[k] - x[k]).powi(2))
+                .sum::<f64>()
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn bits(words: &[u64]) -> Vec<usize> {
