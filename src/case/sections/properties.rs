@@ -213,7 +213,9 @@ fn property_file(ctx: &mut Ctx, f: &Element) -> Option<PropertyFile> {
             "property file '{file}' does not exist (looked for {})",
             resolved.display()
         );
-        ctx.missing_file(f, msg, true);
+        // A processed case holds the resolved properties in `<particles>`: the file is not
+        // needed to run it.
+        ctx.missing_file(f, msg, false);
     }
     Some(PropertyFile {
         file: DataFile {
