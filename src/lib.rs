@@ -11,6 +11,7 @@ pub mod diag;
 pub mod gencase;
 pub mod geometry;
 pub mod io;
+pub mod mklist;
 pub mod motion;
 pub mod physics;
 pub mod post;

@@ -31,7 +31,7 @@
 mod common;
 
 use deltasph::case::commands::Command;
-use deltasph::case::processed::BlockKind;
+use deltasph::case::processed::{BlockKind, ParticleBlock};
 use deltasph::case::{self, LoadOptions};
 use deltasph::gencase::{self, GenOptions};
 
@@ -94,12 +94,7 @@ fn mesh_counts_against_gencase() {
         let def = corpus.join(format!("dualsphysics/{name}/{name}_Def.xml"));
         let reference = corpus.join(format!("reference-gencase-v5.0/{name}/{name}.xml"));
         let c = case::load(&def, &LoadOptions::default()).case.unwrap();
-        let want = case::load(&reference, &LoadOptions::default())
-            .case
-            .unwrap()
-            .processed
-            .unwrap()
-            .blocks;
+        let want = gencase_blocks(&reference);
         let mut mesh_mks = Vec::new();
         let mut mk = None;
         for at in &c.program {
@@ -125,7 +120,7 @@ fn mesh_counts_against_gencase() {
             assert_eq!(ours, b.count, "{name} mkbound {} (not a mesh)", b.mk_local);
         }
         for m in mesh_mks {
-            let count = |blocks: &[deltasph::case::processed::ParticleBlock]| {
+            let count = |blocks: &[ParticleBlock]| {
                 blocks
                     .iter()
                     .find(|b| b.kind != BlockKind::Fluid && b.mk_local == m)
@@ -182,12 +177,7 @@ fn zip_line_parts_are_ours_plus_nodes_identified_by_their_moments() {
     let reference = corpus.join("reference-gencase-v5.0/CaseZipLine/CaseZipLine.xml");
     let c = case::load(&def, &LoadOptions::default()).case.unwrap();
     let g = gencase::generate(&c, &GenOptions::default()).unwrap();
-    let want = case::load(&reference, &LoadOptions::default())
-        .case
-        .unwrap()
-        .processed
-        .unwrap()
-        .blocks;
+    let want = gencase_blocks(&reference);
     let (dp, origin) = (c.definition.dp, c.definition.pointmin);
     // (mkbound, nodes GenCase adds to ours): `None` where no set of added nodes fits.
     let expected: &[(u32, Option<usize>)] = &[
@@ -226,6 +216,12 @@ fn zip_line_parts_are_ours_plus_nodes_identified_by_their_moments() {
             None => assert!(fits.is_empty(), "mkbound {mk}: {fits:?}"),
         }
     }
+}
+
+/// The particle blocks of GenCase's processed case `xml`.
+fn gencase_blocks(xml: &std::path::Path) -> Vec<ParticleBlock> {
+    let c = case::load(xml, &LoadOptions::default()).case.unwrap();
+    c.processed.unwrap().blocks
 }
 
 /// First moments and the six second moments (xx, yy, zz, xy, xz, yz) of grid nodes about `o`.

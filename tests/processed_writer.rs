@@ -8,6 +8,7 @@ use deltasph::case::mk_properties::MkProperties;
 use deltasph::case::processed_writer::{write_processed, ProcessedInfo};
 use deltasph::case::xml::{Document, Element};
 use deltasph::case::{self, LoadOptions};
+use deltasph::mklist::format_mk_list;
 
 #[test]
 fn processed_files_round_trip_through_the_reader() {
@@ -139,7 +140,7 @@ fn particle_properties_match_gencase_references() {
         let got_links: Vec<(String, String)> = got
             .links
             .iter()
-            .map(|(mks, l)| (mk_ranges(mks), l.clone()))
+            .map(|(mks, l)| (format_mk_list(mks), l.clone()))
             .collect();
         assert_eq!(got_links, want_links, "{name}: links");
         let attrs = |n: &Element| -> Vec<(String, String)> {
@@ -185,22 +186,3 @@ fn particle_properties_match_gencase_references() {
 /// Reference cases with properties whose definition names a data file the corpus does not hold
 /// (CaseSloshingAcc_LiquidGas's acceleration table), so that it does not load.
 const CORPUS_LACKS_A_FILE: &[&str] = &["CaseSloshingAcc_LiquidGas"];
-
-/// GenCase's mk list form (`10-14,20`) of ascending mks.
-fn mk_ranges(mks: &[u32]) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let mut i = 0;
-    while i < mks.len() {
-        let mut j = i;
-        while j + 1 < mks.len() && mks[j + 1] == mks[j] + 1 {
-            j += 1;
-        }
-        parts.push(if j > i {
-            format!("{}-{}", mks[i], mks[j])
-        } else {
-            mks[i].to_string()
-        });
-        i = j + 1;
-    }
-    parts.join(",")
-}

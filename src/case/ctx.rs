@@ -234,7 +234,7 @@ impl Ctx {
     /// An mk list attribute such as `mkbound="10-15,20"`, expanded to its values.
     pub fn mk_list(&mut self, el: &Element, name: &str) -> Option<Vec<u32>> {
         let a = el.attr(name)?;
-        match parse_mk_list(&a.value) {
+        match crate::mklist::parse_mk_list(&a.value) {
             Ok(v) => Some(v),
             Err(msg) => {
                 self.attr_error(el, a, format!("attribute '{name}': {msg}"));
@@ -308,44 +308,9 @@ pub fn substitute_dollar(raw: &str, vars: &Vars) -> Result<String, String> {
     Ok(out)
 }
 
-/// Expands an mk list: comma-separated values and inclusive ranges (`10-15,20`).
-pub fn parse_mk_list(raw: &str) -> Result<Vec<u32>, String> {
-    let mut out = Vec::new();
-    for part in raw.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let parse = |s: &str| {
-            s.trim()
-                .parse::<u32>()
-                .map_err(|_| format!("'{s}' is not an mk number in the list '{raw}'"))
-        };
-        if let Some((a, b)) = part.split_once('-') {
-            let (a, b) = (parse(a)?, parse(b)?);
-            if b < a {
-                return Err(format!("the range '{part}' is reversed"));
-            }
-            if b - a > 65535 {
-                return Err(format!("the range '{part}' is too large"));
-            }
-            out.extend(a..=b);
-        } else {
-            out.push(parse(part)?);
-        }
-    }
-    if out.is_empty() {
-        return Err(format!("empty mk list '{raw}'"));
-    }
-    Ok(out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn mk_list_ranges() {
-        assert_eq!(parse_mk_list("10-12,20").unwrap(), vec![10, 11, 12, 20]);
-        assert!(parse_mk_list("12-10").unwrap_err().contains("reversed"));
-        assert!(parse_mk_list("a").unwrap_err().contains("'a'"));
-    }
 
     #[test]
     fn numbers_refuse_non_finite() {

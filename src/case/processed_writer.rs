@@ -6,6 +6,7 @@ use super::constants::Constants;
 use super::mk_properties::MkProperties;
 use super::processed::{BlockKind, ParticleBlock};
 use super::xml::{to_xml, Element};
+use crate::mklist::format_mk_list;
 
 /// A shape file written by `shapeout`, with the global and local mks it contains.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,28 +89,6 @@ fn value(name: &str, v: f64) -> Element {
     Element::new(name).with_attr("value", num(v))
 }
 
-/// Compresses sorted values into GenCase's list form `10-11,20`.
-fn ranges(values: &[u32]) -> String {
-    let mut v = values.to_vec();
-    v.sort_unstable();
-    v.dedup();
-    let mut parts = Vec::new();
-    let mut i = 0;
-    while i < v.len() {
-        let mut j = i;
-        while j + 1 < v.len() && v[j + 1] == v[j] + 1 {
-            j += 1;
-        }
-        parts.push(if j > i {
-            format!("{}-{}", v[i], v[j])
-        } else {
-            v[i].to_string()
-        });
-        i = j + 1;
-    }
-    parts.join(",")
-}
-
 fn kind_name(k: BlockKind) -> &'static str {
     match k {
         BlockKind::Fixed => "fixed",
@@ -153,7 +132,7 @@ fn particles(info: &ProcessedInfo) -> Element {
                 .with_attr("count", n.to_string())
                 .with_attr("id", format!("{}-{}", first, first + n.saturating_sub(1)))
                 .with_attr("mkcount", mks.len().to_string())
-                .with_attr("mkvalues", ranges(&mks)),
+                .with_attr("mkvalues", format_mk_list(&mks)),
         );
     }
     let mut el = Element::new("particles")
@@ -208,7 +187,7 @@ fn properties(p: &MkProperties) -> Element {
     for (mks, list) in &p.links {
         links.children.push(
             Element::new("link")
-                .with_attr("mk", ranges(mks))
+                .with_attr("mk", format_mk_list(mks))
                 .with_attr("property", list.as_str()),
         );
     }
@@ -290,21 +269,9 @@ fn vtkout(info: &ProcessedInfo) -> Element {
         el.children.push(
             Element::new("vtkfile")
                 .with_attr("name", f.name.clone())
-                .with_attr("mk", ranges(&f.mk))
-                .with_attr("mkbound", ranges(&f.mkbound)),
+                .with_attr("mk", format_mk_list(&f.mk))
+                .with_attr("mkbound", format_mk_list(&f.mkbound)),
         );
     }
     el
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_compress_like_gencase() {
-        assert_eq!(ranges(&[20, 10, 11]), "10-11,20");
-        assert_eq!(ranges(&[1]), "1");
-        assert_eq!(ranges(&[]), "");
-    }
 }

@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use super::partfiles::{BlockKind, RunHeader};
+use crate::mklist::format_mk_list;
 
 /// Why a run report could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -412,7 +413,7 @@ pub fn particle_summary_lines(h: &RunHeader) -> Vec<String> {
             thousands(n),
             begin + n - 1,
             blocks.len(),
-            mk_ranges(&mks)
+            format_mk_list(&mks)
         ));
         begin += n;
     }
@@ -434,25 +435,6 @@ pub fn particle_summary_lines(h: &RunHeader) -> Vec<String> {
         fx + mv + ft
     ));
     out
-}
-
-/// `10-11,20`: runs of consecutive mks joined by `-`.
-fn mk_ranges(mks: &[u32]) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let mut i = 0;
-    while i < mks.len() {
-        let mut j = i;
-        while j + 1 < mks.len() && mks[j + 1] == mks[j] + 1 {
-            j += 1;
-        }
-        parts.push(if j > i {
-            format!("{}-{}", mks[i], mks[j])
-        } else {
-            mks[i].to_string()
-        });
-        i = j + 1;
-    }
-    parts.join(",")
 }
 
 /// The `Run.out` log, appended line by line as the run goes (each call reaches the disk, so an
@@ -1182,12 +1164,5 @@ mod tests {
             .all(|b| b.is_ascii_digit() || b.is_ascii_lowercase()));
         assert_ne!(a, run_code(2));
         assert_eq!(a, run_code(1));
-    }
-
-    #[test]
-    fn mk_ranges_join_consecutive_mks() {
-        assert_eq!(mk_ranges(&[10, 11, 20]), "10-11,20");
-        assert_eq!(mk_ranges(&[1]), "1");
-        assert_eq!(mk_ranges(&[19, 20, 21, 40, 42, 43]), "19-21,40,42-43");
     }
 }
