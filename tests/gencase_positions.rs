@@ -13,6 +13,7 @@ const MUST_MATCH: &[&str] = &[
     "CaseBowling",
     "CaseBox4Inlet3D",
     "CaseBungieJump",
+    "CaseFlexibleGate",
     "CaseHauling",
     "CaseJet2D",
     "CaseLockGateNN",
@@ -37,15 +38,13 @@ const MUST_MATCH: &[&str] = &[
 
 /// Cases with free-drawn (off-lattice) particles, whose order inside their block differs from
 /// GenCase's (`deltasph::gencase::draw::free::sort_key`; GenCase's sort is not identified): every
-/// block, free ones included, must hold GenCase's positions within 1e-9·dp. CaseWaveTank's fluid
-/// block is also listed x descending by GenCase, like CaseFlexibleGate's (see `KNOWN_ORDER`).
+/// block, free ones included, must hold GenCase's positions within 1e-9·dp, and the other blocks
+/// must match id by id. CaseWaveTank's do, its fluid listed x descending by its `<mkorientfluid orient="Xyz">`
+/// as CaseFlexibleGate's (in [`MUST_MATCH`]). In its free tank GenCase lists the three layers'
+/// particles of a row by z, but where the row's x values straddle some boundary (every 7 rows on
+/// the floor, spaced 0.2096 m, not a multiple of dp) it lists them in a rotated order; 451 of the
+/// 1659 ids differ.
 const FREE_ORDER: &[&str] = &["CaseWaveTank"];
-
-/// Cases where GenCase lists a block in another order than x, y, z ascending (same positions
-/// per block): CaseFlexibleGate's fluid block runs x descending (z ascending inside). A lead:
-/// CaseWaveTank's fluid does the same, and both cases (alone among the reference `.bi4`s)
-/// declare `<mkorientfluid mk="0" orient="Xyz"/>`, which the generator does not apply yet.
-const KNOWN_ORDER: &[&str] = &["CaseFlexibleGate"];
 
 /// Number of particles of `g` not at GenCase's position of the same id.
 fn off_by_id(g: &Generated, idp: &[u32], pos: &[[f64; 3]], tol: f64) -> usize {
@@ -56,23 +55,6 @@ fn off_by_id(g: &Generated, idp: &[u32], pos: &[[f64; 3]], tol: f64) -> usize {
             (0..3).any(|k| (q[k] - p[k]).abs() > tol)
         })
         .count()
-}
-
-/// Whether every block holds the same positions as GenCase's, in any order.
-fn same_sets(g: &Generated, idp: &[u32], pos: &[[f64; 3]], dp: f64) -> bool {
-    let mut theirs = vec![[0.0; 3]; pos.len()];
-    for (&id, p) in idp.iter().zip(pos) {
-        theirs[id as usize] = *p;
-    }
-    let key = |p: &[f64; 3]| p.map(|v| (v / dp).round() as i64);
-    g.blocks.iter().all(|b| {
-        let r = b.begin as usize..(b.begin + b.count) as usize;
-        let mut ours: Vec<_> = g.particles[r.clone()].iter().map(|p| key(&p.pos)).collect();
-        let mut want: Vec<_> = theirs[r].iter().map(key).collect();
-        ours.sort_unstable();
-        want.sort_unstable();
-        ours == want
-    })
 }
 
 /// Whether every block of `g` holds GenCase's positions within `tol` per axis, in any order.
@@ -157,15 +139,31 @@ fn reference_positions_match_by_id() {
         let bad = off_by_id(&g, &data.idp, &data.pos, 1e-9 * dp);
         if bad == 0 {
             matched.push(name);
-        } else if KNOWN_ORDER.contains(&name.as_str()) && same_sets(&g, &data.idp, &data.pos, dp) {
-            println!("{name}: same positions per block, {bad} in another order (known)");
         } else if FREE_ORDER.contains(&name.as_str()) {
             let free = free_blocks(&g, origin_of(&c), dp);
-            if !free.is_empty() && same_sets_within(&g, &data.idp, &data.pos, 1e-9 * dp) {
+            let in_free = |id: u32| {
+                free.iter().any(|&b| {
+                    let b = &g.blocks[b];
+                    (b.begin..b.begin + b.count).contains(&id)
+                })
+            };
+            let lattice_bad = data
+                .idp
+                .iter()
+                .zip(&data.pos)
+                .filter(|(&id, p)| {
+                    let q = g.particles[id as usize].pos;
+                    !in_free(id) && (0..3).any(|k| (q[k] - p[k]).abs() > 1e-9 * dp)
+                })
+                .count();
+            if !free.is_empty()
+                && lattice_bad == 0
+                && same_sets_within(&g, &data.idp, &data.pos, 1e-9 * dp)
+            {
                 matched.push(name.clone());
                 println!(
-                    "{name}: every block holds GenCase's positions (free blocks {free:?}), \
-                     {bad} ids in another order"
+                    "{name}: every block holds GenCase's positions, id by id but in the free \
+                     blocks {free:?}, where {bad} ids are in another order"
                 );
             } else {
                 failures.push(format!(
@@ -184,4 +182,68 @@ fn reference_positions_match_by_id() {
         );
     }
     assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// `<mkorientfluid>` and `<mkorientbound>` reorder their block, node by node: the first letter
+/// of `orient` is the outermost key and an upper-case letter sorts its axis downwards. On a
+/// 3 × 3 × 3 fluid box with `orient="Xyz"` the ids run x = 2, 1, 0 (y, then z ascending inside
+/// each), and on a boundary box with `zYx` they run z ascending, y descending, x fastest
+/// ascending; a block without an orientation keeps GenCase's x, y, z order.
+#[test]
+fn mk_orientation_sorts_the_block_by_its_axes() {
+    let commands = r#"          <setmkfluid mk="0" />
+          <drawbox><boxfill>solid</boxfill><point x="0" y="0" z="0" /><size x="2" y="2" z="2" /></drawbox>
+          <setmkbound mk="0" />
+          <drawbox><boxfill>solid</boxfill><point x="4" y="0" z="0" /><size x="2" y="2" z="2" /></drawbox>
+          <setmkbound mk="1" />
+          <drawbox><boxfill>solid</boxfill><point x="8" y="0" z="0" /><size x="2" y="2" z="2" /></drawbox>"#;
+    let xml = common::cases::definition(
+        1.0,
+        1.0,
+        [-1.0; 3],
+        [11.0, 3.0, 3.0],
+        commands,
+        "",
+        &common::cases::params(&[("TimeMax", "1".into()), ("TimeOut", "1".into())]),
+    )
+        .replace(
+            r#"<mkconfig boundcount="240" fluidcount="9" />"#,
+            r#"<mkconfig boundcount="240" fluidcount="9"><mkorientfluid mk="0" orient="Xyz" /><mkorientbound mk="0" orient="zYx" /></mkconfig>"#,
+        );
+    let loaded = case::load_bytes(
+        std::path::Path::new("Orient_Def.xml"),
+        xml.as_bytes(),
+        &LoadOptions::default(),
+    );
+    let errors: Vec<String> = loaded.diags.errors().map(|d| d.to_string()).collect();
+    let c = loaded
+        .case
+        .unwrap_or_else(|| panic!("the case reads: {errors:?}"));
+    let g = gencase::generate(&c, &GenOptions::default()).unwrap();
+    let grid = |kind, mk: u32| -> Vec<[i64; 3]> {
+        g.particles
+            .iter()
+            .filter(|p| p.kind == kind && p.mk_local == mk)
+            .map(|p| p.pos.map(|v| v.round() as i64))
+            .collect()
+    };
+    let cube = |o: i64| -> Vec<[i64; 3]> {
+        let mut v = Vec::new();
+        for x in 0..3 {
+            for y in 0..3 {
+                for z in 0..3 {
+                    v.push([o + x, y, z]);
+                }
+            }
+        }
+        v
+    };
+    use deltasph::case::processed::BlockKind;
+    let mut fluid = cube(0);
+    fluid.sort_by_key(|p| (-p[0], p[1], p[2]));
+    assert_eq!(grid(BlockKind::Fluid, 0), fluid);
+    let mut bound = cube(4);
+    bound.sort_by_key(|p| (p[2], -p[1], p[0]));
+    assert_eq!(grid(BlockKind::Fixed, 0), bound);
+    assert_eq!(grid(BlockKind::Fixed, 1), cube(8));
 }

@@ -7,10 +7,13 @@
 //!   when an `<objreal ref>` of `<motion>` names it, floating when a `<floating mkbound>` does);
 //! - inside a block, x-major, then y, then z (z fastest). Evidence: in all 25 reference `.bi4`
 //!   files the ids run 0..n in file order and every block's positions increase
-//!   lexicographically in (x, y, z), except CaseFlexibleGate's and CaseWaveTank's fluid blocks,
-//!   which GenCase lists x descending (z ascending inside; both cases declare
-//!   `<mkorientfluid mk="0" orient="Xyz"/>`, not applied here), and CaseWaveTank's free-drawn
-//!   block.
+//!   lexicographically in (x, y, z), except CaseFlexibleGate's and CaseWaveTank's fluid blocks
+//!   and CaseWaveTank's free-drawn block;
+//! - a block named by `<mkorientfluid|mkorientbound mk orient>` is then sorted by its nodes in
+//!   the `orient` order, outermost axis first, an upper-case axis downwards (a stable sort: the
+//!   two particles of a body-centred node keep their order). CaseFlexibleGate and CaseWaveTank, the
+//!   two reference cases with a fluid mk 0 and `orient="Xyz"`, list their fluid x descending,
+//!   z ascending inside, and ours now do; no reference shows another orient.
 //!
 //! Free drawing (`setfrdrawmode`, [`draw::free`]) adds off-lattice particles: the lattice nodes
 //! within 0.75 dp of them are void when the program ends, and each goes into the block of its
@@ -297,6 +300,34 @@ pub fn generate(case: &Case, opts: &GenOptions) -> Result<Generated, GenError> {
         };
         next[b] += 1;
     }
+    for (o, b) in case
+        .mkconfig
+        .orient
+        .iter()
+        .filter_map(|o| Some((o, orient_key(&o.orient)?)))
+        .flat_map(|(o, key)| {
+            let fluid = o.fluid;
+            blocks
+                .iter()
+                .filter(move |b| (b.kind == BlockKind::Fluid) == fluid && b.mk_local == o.mk)
+                .map(move |b| (key, b))
+        })
+    {
+        let range = b.begin as usize..(b.begin + b.count) as usize;
+        particles[range].sort_by(|p, q| {
+            o.iter()
+                .map(|&(axis, descending)| {
+                    let c = p.node[axis].total_cmp(&q.node[axis]);
+                    if descending {
+                        c.reverse()
+                    } else {
+                        c
+                    }
+                })
+                .find(|c| c.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+    }
     let mut diags = draw::mesh::warnings(case);
     for n in run.notices {
         diags.push(&case.file, n.pos, Level::Warning, &n.path, n.message);
@@ -309,6 +340,29 @@ pub fn generate(case: &Case, opts: &GenOptions) -> Result<Generated, GenError> {
         debug_files: run.debug_files,
         cells_files: run.cells_files,
     })
+}
+
+/// The sort keys of an `orient` attribute (`Xyz`): (axis, descending) from the outermost key
+/// to the innermost, an upper-case letter sorting that axis downwards; `None` for GenCase's own
+/// order `xyz`, which the particles already have. Evidence: the only reference cases with a
+/// fluid mk 0 and `<mkorientfluid mk="0" orient="Xyz"/>`, CaseFlexibleGate and CaseWaveTank,
+/// list their fluid x descending and z ascending inside (`tests/gencase_positions.rs`).
+fn orient_key(orient: &str) -> Option<[(usize, bool); 3]> {
+    if orient == "xyz" {
+        return None;
+    }
+    let mut key = [(0, false); 3];
+    for (k, c) in orient.chars().take(3).enumerate() {
+        key[k] = (
+            match c.to_ascii_lowercase() {
+                'x' => 0,
+                'y' => 1,
+                _ => 2,
+            },
+            c.is_ascii_uppercase(),
+        );
+    }
+    Some(key)
 }
 
 /// The node layout of `<lattice attr="code">`, refusing what is not implemented.
