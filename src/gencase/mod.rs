@@ -300,33 +300,18 @@ pub fn generate(case: &Case, opts: &GenOptions) -> Result<Generated, GenError> {
         };
         next[b] += 1;
     }
-    for (o, b) in case
-        .mkconfig
-        .orient
-        .iter()
-        .filter_map(|o| Some((o, orient_key(&o.orient)?)))
-        .flat_map(|(o, key)| {
-            let fluid = o.fluid;
-            blocks
-                .iter()
-                .filter(move |b| (b.kind == BlockKind::Fluid) == fluid && b.mk_local == o.mk)
-                .map(move |b| (key, b))
-        })
-    {
-        let range = b.begin as usize..(b.begin + b.count) as usize;
-        particles[range].sort_by(|p, q| {
-            o.iter()
-                .map(|&(axis, descending)| {
-                    let c = p.node[axis].total_cmp(&q.node[axis]);
-                    if descending {
-                        c.reverse()
-                    } else {
-                        c
-                    }
-                })
-                .find(|c| c.is_ne())
-                .unwrap_or(std::cmp::Ordering::Equal)
-        });
+    for orient in &case.mkconfig.orient {
+        let Some(key) = orient_key(&orient.orient) else {
+            continue;
+        };
+        let fluid = orient.fluid;
+        for b in blocks
+            .iter()
+            .filter(|b| (b.kind == BlockKind::Fluid) == fluid && b.mk_local == orient.mk)
+        {
+            let range = b.begin as usize..(b.begin + b.count) as usize;
+            sort_by_orientation(&mut particles[range], &key);
+        }
     }
     let mut diags = draw::mesh::warnings(case);
     for n in run.notices {
@@ -363,6 +348,23 @@ fn orient_key(orient: &str) -> Option<[(usize, bool); 3]> {
         );
     }
     Some(key)
+}
+
+/// Sorts `particles` (stably) by their nodes under `key` (see [`orient_key`]).
+fn sort_by_orientation(particles: &mut [GenParticle], key: &[(usize, bool); 3]) {
+    particles.sort_by(|p, q| {
+        key.iter()
+            .map(|&(axis, descending)| {
+                let c = p.node[axis].total_cmp(&q.node[axis]);
+                if descending {
+                    c.reverse()
+                } else {
+                    c
+                }
+            })
+            .find(|c| c.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
 }
 
 /// The node layout of `<lattice attr="code">`, refusing what is not implemented.

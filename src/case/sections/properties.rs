@@ -79,6 +79,7 @@ impl Property {
 /// name defined twice (letter case aside) is one property with the values of both.
 pub fn read_properties(ctx: &mut Ctx, el: &Element) -> Properties {
     let mut out = Properties::default();
+    let mut link_elements = Vec::new();
     for links in el.children_named("links") {
         for l in links.children_named("link") {
             let target = read_target(ctx, l, &["mkbound", "mkfluid", "mk"]);
@@ -92,6 +93,7 @@ pub fn read_properties(ctx: &mut Ctx, el: &Element) -> Properties {
                 continue;
             }
             out.links.push(PropertyLink { target, properties });
+            link_elements.push(l);
         }
     }
     for child in &el.children {
@@ -131,7 +133,7 @@ pub fn read_properties(ctx: &mut Ctx, el: &Element) -> Properties {
         }
     }
     if !out.unread_files && !ctx.processed {
-        check_links(ctx, el, &out);
+        check_links(ctx, &link_elements, &out);
     }
     out
 }
@@ -149,13 +151,10 @@ pub fn find_property<'a>(defs: &'a [Property], name: &str) -> Option<&'a Propert
     defs.iter().find(|p| p.name.eq_ignore_ascii_case(name))
 }
 
-/// Every `<link>` must name defined properties: GenCase stops on the first that is not.
-fn check_links(ctx: &mut Ctx, el: &Element, props: &Properties) {
-    let links: Vec<&Element> = el
-        .children_named("links")
-        .flat_map(|l| l.children_named("link"))
-        .collect();
-    for (link, l) in props.links.iter().zip(links) {
+/// Every `<link>` (`elements`, one per link read) must name defined properties: GenCase stops
+/// on the first that is not.
+fn check_links(ctx: &mut Ctx, elements: &[&Element], props: &Properties) {
+    for (link, &l) in props.links.iter().zip(elements) {
         for name in &link.properties {
             if find_property(&props.properties, name).is_none() {
                 let known: Vec<&str> = props.properties.iter().map(|p| p.name.as_str()).collect();

@@ -32,10 +32,12 @@
 //!
 //! Evidence for the edge tube: the floating parts of CaseZipLine. The centre and inertia tensor
 //! that GenCase writes for each part are its nodes' first and second moments, integers in grid
-//! units, and for seven of the ten parts they are met exactly by our 0.6 dp nodes plus one to six
-//! further nodes, each found by that search alone. Those nodes lie 0.66–0.78 dp from the snapped
-//! triangles, most of them next to an edge (at its middle, 0.707 dp off a diagonal edge); nodes
-//! at the same distances elsewhere are not drawn, so no distance rule gives GenCase's sets. The
+//! units. For eight of the ten parts they are met exactly by the nodes of the 0.6 dp rule plus
+//! none to six further nodes, and a search over the nodes around the part finds one such set
+//! only (`tests/gencase_mesh_reference.rs` checks seven of them against the current rule). Those
+//! nodes lie 0.65–0.79 dp from the snapped triangles, most of them next to an edge (at its
+//! middle, 0.707 dp off a diagonal edge); nodes at the same distances elsewhere are not drawn,
+//! so no distance rule gives GenCase's sets. The
 //! edge tube's radius comes from the counts: every exact case above stays exact from 0.6 dp to
 //! 0.675 dp (CaseWavemaker2D's ramp gains a node at 0.68 dp, CaseOWSC3D at 0.69 dp), while
 //! CaseWaveRunup's mkbound 50 goes from −2.4% (0.6 dp) through −1.0% (0.64 dp) to −0.1% (0.67
